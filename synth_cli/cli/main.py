@@ -1,0 +1,65 @@
+"""`synth`: the click group, logging levels, and the one place errors become exit status 2."""
+
+from __future__ import annotations
+
+import logging
+import sys
+
+import click
+
+from .. import __version__
+from ..errors import SynthError
+
+# command name -> "module:attribute"; imported only when the command runs, so --help is fast
+COMMANDS = {
+    "table": "synth_cli.cli.table:table",
+}
+
+
+class LazyGroup(click.Group):
+    def list_commands(self, ctx):
+        return sorted(COMMANDS)
+
+    def get_command(self, ctx, name):
+        target = COMMANDS.get(name)
+        if target is None:
+            return None
+        module, attr = target.split(":")
+        mod = __import__(module, fromlist=[attr])
+        return getattr(mod, attr)
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="synth")
+@click.option("-v", "--verbose", count=True, help="More log output (repeat for debug).")
+@click.option("-q", "--quiet", count=True, help="Less log output.")
+def cli(verbose: int, quiet: int):
+    """Combined structural and dimensional synthesis of serial robot manipulators."""
+    level = logging.WARNING - 10 * verbose + 10 * quiet
+    logging.basicConfig(level=max(logging.DEBUG, min(level, logging.CRITICAL)),
+                        format="synth: %(levelname)s: %(message)s", stream=sys.stderr)
+
+
+def main(argv=None) -> int:
+    """Entry point: every SynthError is one line on stderr and exit status 2."""
+    try:
+        cli.main(args=argv, prog_name="synth", standalone_mode=False)
+    except SynthError as exc:
+        click.echo(f"synth: error: {exc}", err=True)
+        return 2
+    except click.exceptions.Abort:
+        click.echo("synth: interrupted", err=True)
+        return 130
+    except click.ClickException as exc:
+        exc.show()
+        return 2 if exc.exit_code == 1 else exc.exit_code
+    except click.exceptions.Exit as exc:
+        return exc.exit_code
+    except KeyboardInterrupt:
+        click.echo("synth: interrupted", err=True)
+        return 130
+    return 0
+
+
+def run() -> None:
+    sys.exit(main())

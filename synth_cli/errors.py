@@ -1,0 +1,25 @@
+"""The one exception hierarchy of synth.
+
+Library code raises these; the CLI turns every `SynthError` into one line on stderr and exit
+status 2. Messages name the file, the key and the problem.
+"""
+
+
+class SynthError(Exception):
+    """Root of all errors synth reports to the user."""
+
+
+class ConfigError(SynthError, ValueError):
+    """A task file, option or chain description is invalid."""
+
+
+class CatalogError(SynthError, ValueError):
+    """A motor, gear or tube catalog is invalid."""
+
+
+class SolveError(SynthError, RuntimeError):
+    """A numerical step could not be carried out."""
+
+
+class CacheError(SynthError, OSError):
+    """A cache entry or results file is unreadable or inconsistent."""

@@ -1,0 +1,236 @@
+"""Fast evaluation of a CasADi function over whole trajectories.
+
+`compiled(f)` generates C code for one sample of `f`, appends a loop over samples (OpenMP where
+the compiler has it), compiles it with the system C compiler and loads it with ctypes. Inputs
+and outputs are numpy arrays bound by pointer: no DM conversion, which costs more than the
+arithmetic for large regressor stacks. Outputs are written transposed so that a C-ordered numpy
+array of shape (N, rows, cols) is the stack of row-major matrices.
+
+The shared object is cached on disk, keyed by a hash of the serialized function, the loop
+source, the casadi and synth versions, the compiler, its flags and the CPU; it is written under
+a temporary name and moved into place so concurrent processes are safe. Without a C compiler
+(or with SYNTH_NO_CODEGEN=1) the same interface runs on CasADi's virtual machine.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import platform
+import shutil
+import subprocess
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from .. import __version__
+from ..errors import SolveError
+
+CFLAGS = ("-O3", "-march=native", "-fPIC", "-shared")
+
+_LOOP = r"""
+#include <stdlib.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+int synth_loop(long long n, const double** in, const long long* in_stride,
+               double** out, const long long* out_stride, int nthreads) {
+  int failed = 0;
+  casadi_int sz_arg, sz_res, sz_iw, sz_w;
+  FNAME_work(&sz_arg, &sz_res, &sz_iw, &sz_w);
+  if (nthreads < 1) nthreads = 1;
+  #pragma omp parallel num_threads(nthreads) reduction(|:failed)
+  {
+    const casadi_real** arg = malloc(sizeof(casadi_real*) * (sz_arg > 0 ? sz_arg : 1));
+    casadi_real** res = malloc(sizeof(casadi_real*) * (sz_res > 0 ? sz_res : 1));
+    casadi_int* iw = malloc(sizeof(casadi_int) * (sz_iw > 0 ? sz_iw : 1));
+    casadi_real* w = malloc(sizeof(casadi_real) * (sz_w > 0 ? sz_w : 1));
+    long long k;
+    int i;
+    #pragma omp for schedule(static)
+    for (k = 0; k < n; ++k) {
+      for (i = 0; i < NIN; ++i) arg[i] = in[i] + k * in_stride[i];
+      for (i = 0; i < NOUT; ++i) res[i] = out[i] + k * out_stride[i];
+      if (FNAME(arg, res, iw, w, 0)) failed = 1;
+    }
+    free(arg); free(res); free(iw); free(w);
+  }
+  return failed;
+}
+"""
+
+
+def cache_dir() -> Path:
+    root = os.environ.get("SYNTH_CACHE_DIR") or os.environ.get("XDG_CACHE_HOME")
+    base = Path(root) if root else Path.home() / ".cache"
+    return (base if os.environ.get("SYNTH_CACHE_DIR") else base / "synth") / "codegen"
+
+
+@lru_cache(maxsize=1)
+def _compiler() -> str | None:
+    if os.environ.get("SYNTH_NO_CODEGEN"):
+        return None
+    for cc in (os.environ.get("CC"), "gcc", "cc", "clang"):
+        if cc and shutil.which(cc):
+            return cc
+    return None
+
+
+@lru_cache(maxsize=1)
+def _openmp_flag() -> tuple[str, ...]:
+    cc = _compiler()
+    if cc is None:
+        return ()
+    with tempfile.TemporaryDirectory() as tmp:
+        src = Path(tmp) / "t.c"
+        src.write_text("#include <omp.h>\nint main(void){return omp_get_max_threads()<1;}\n")
+        ok = subprocess.run([cc, "-fopenmp", str(src), "-o", str(Path(tmp) / "t")],
+                            capture_output=True).returncode == 0
+    return ("-fopenmp",) if ok else ()
+
+
+@lru_cache(maxsize=1)
+def _cpu() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith(("model name", "flags")):
+                return line
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def default_threads() -> int:
+    try:
+        return max(1, int(os.environ.get("SYNTH_THREADS", "1")))
+    except ValueError:
+        return 1
+
+
+class TrajectoryFunction:
+    """Evaluate `f` over N samples: per-sample inputs are (N, size) arrays, shared ones (size,).
+
+    Every input must be a vector (dense column); outputs come back as (N, rows, cols) arrays
+    (or (N, rows) for vector outputs), each the row-major matrix of one sample.
+    """
+
+    def __init__(self, f: ca.Function, threads: int | None = None):
+        for i in range(f.n_in()):
+            if f.size2_in(i) != 1:
+                raise ValueError(f"input {f.name_in(i)} of {f.name()} must be a vector")
+        self.name = f.name()
+        self.in_sizes = [f.numel_in(i) for i in range(f.n_in())]
+        self.in_names = [f.name_in(i) for i in range(f.n_in())]
+        self.out_shapes = [f.size_out(j) for j in range(f.n_out())]
+        self.out_names = [f.name_out(j) for j in range(f.n_out())]
+        self.threads = threads or default_threads()
+        # transposed dense outputs: column-major (cols x rows) == row-major (rows x cols)
+        sx_in = [ca.SX.sym(f.name_in(i), f.size_in(i)) for i in range(f.n_in())]
+        sx_out = f(*sx_in)
+        sx_out = [sx_out] if not isinstance(sx_out, (list, tuple)) else list(sx_out)
+        self.f = ca.Function(f"{f.name()}_T", sx_in, [ca.densify(o.T) for o in sx_out],
+                             self.in_names, self.out_names)
+        self._lib = _load(self.f) if _compiler() else None
+        self._maps: dict[int, ca.Function] = {}
+
+    @property
+    def is_compiled(self) -> bool:
+        return self._lib is not None
+
+    def _prepare(self, args):
+        """-> (arrays, per-sample flags, N). (N, size) inputs vary per sample, (size,) are shared."""
+        if len(args) != len(self.in_sizes):
+            raise ValueError(f"{self.name}: expected {len(self.in_sizes)} inputs "
+                             f"({', '.join(self.in_names)}), got {len(args)}")
+        arrays, per_sample, n = [], [], None
+        for name, size, a in zip(self.in_names, self.in_sizes, args):
+            a = np.ascontiguousarray(a, dtype=np.float64)
+            if a.ndim == 2 and a.shape[1] == size:
+                if n is not None and a.shape[0] != n:
+                    raise ValueError(f"{self.name}: input {name} has {a.shape[0]} samples, "
+                                     f"expected {n}")
+                n = a.shape[0]
+                per_sample.append(True)
+            elif a.ndim <= 1 and a.size == size:
+                per_sample.append(False)
+            else:
+                raise ValueError(f"{self.name}: input {name} must have shape (N, {size}) or "
+                                 f"({size},), got {a.shape}")
+            arrays.append(a)
+        return arrays, per_sample, (1 if n is None else n)
+
+    def out_arrays(self, n: int) -> list[np.ndarray]:
+        return [np.empty((n, r) if c == 1 else (n, r, c)) for r, c in self.out_shapes]
+
+    def __call__(self, *args, out: list[np.ndarray] | None = None):
+        arrays, per_sample, n = self._prepare(args)
+        outs = out if out is not None else self.out_arrays(n)
+        for o, (r, c) in zip(outs, self.out_shapes):
+            if not (o.flags.c_contiguous and o.dtype == np.float64 and o.size == n * r * c):
+                raise ValueError(f"{self.name}: output buffer of wrong shape or layout")
+        if self._lib is not None:
+            self._run_compiled(arrays, per_sample, outs, n)
+        else:
+            self._run_vm(arrays, per_sample, outs, n)
+        return outs[0] if len(outs) == 1 else tuple(outs)
+
+    def _run_compiled(self, arrays, per_sample, outs, n):
+        n_in, n_out = len(arrays), len(outs)
+        ins = (ctypes.c_void_p * n_in)(*[a.ctypes.data for a in arrays])
+        in_stride = (ctypes.c_longlong * n_in)(
+            *[s if flag else 0 for s, flag in zip(self.in_sizes, per_sample)])
+        outp = (ctypes.c_void_p * n_out)(*[o.ctypes.data for o in outs])
+        out_stride = (ctypes.c_longlong * n_out)(*[r * c for r, c in self.out_shapes])
+        if self._lib.synth_loop(n, ins, in_stride, outp, out_stride, self.threads):
+            raise SolveError(f"{self.name}: evaluation failed")
+
+    def _run_vm(self, arrays, per_sample, outs, n):
+        f = self._maps.get(n)
+        if f is None:
+            f = self._maps[n] = self.f.map(n)
+        mats = [a.T if flag else a.reshape(-1, 1) for a, flag in zip(arrays, per_sample)]
+        res = f(*mats)
+        res = [res] if not isinstance(res, (list, tuple)) else res
+        for o, r in zip(outs, res):
+            o.reshape(-1)[:] = np.asarray(r.full()).reshape(-1, order="F")
+
+
+def _load(f: ca.Function):
+    cc = _compiler()
+    flags = CFLAGS + _openmp_flag()
+    key = hashlib.sha256()
+    for part in (f.serialize(), _LOOP, ca.__version__, __version__, cc, " ".join(flags), _cpu()):
+        key.update(str(part).encode())
+    digest = key.hexdigest()[:24]
+    folder = cache_dir()
+    so = folder / f"{f.name()}_{digest}.so"
+    if not so.exists():
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=folder) as tmp:
+            name = f"{f.name()}_{digest}"
+            gen = ca.CodeGenerator(f"{name}.c", {"with_header": False, "casadi_int": "long long"})
+            gen.add(f)
+            gen.generate(tmp + os.sep)
+            src = Path(tmp) / f"{name}.c"
+            loop = _LOOP.replace("FNAME", f.name()).replace("NIN", str(f.n_in())) \
+                        .replace("NOUT", str(f.n_out()))
+            src.write_text(src.read_text() + loop)
+            part = Path(tmp) / f"{name}.so"
+            proc = subprocess.run([cc, *flags, str(src), "-o", str(part), "-lm"],
+                                  capture_output=True, text=True)
+            if proc.returncode != 0:
+                raise SolveError(f"compiling {f.name()} failed: {proc.stderr.strip()[:500]}")
+            os.replace(part, so)
+    lib = ctypes.CDLL(str(so))
+    lib.synth_loop.restype = ctypes.c_int
+    lib.synth_loop.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p,
+                               ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]
+    return lib
+
+
+def compiled(f: ca.Function, threads: int | None = None) -> TrajectoryFunction:
+    return TrajectoryFunction(f, threads)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import logging
 import sys
 
@@ -13,16 +14,19 @@ from ..errors import SynthError
 # command name -> "module:attribute"; imported only when the command runs, so --help is fast
 COMMANDS = {
     "table": "synth_cli.cli.table:table",
+    "structures": "synth_cli.cli.structures:structures",
+    "bench": "synth_cli.cli.bench:bench",
 }
 
 
 class LazyGroup(click.Group):
     def list_commands(self, ctx):
-        return sorted(COMMANDS)
+        return sorted(name for name, target in COMMANDS.items()
+                      if importlib.util.find_spec(target.split(":")[0]) is not None)
 
     def get_command(self, ctx, name):
         target = COMMANDS.get(name)
-        if target is None:
+        if target is None or name not in self.list_commands(ctx):
             return None
         module, attr = target.split(":")
         mod = __import__(module, fromlist=[attr])

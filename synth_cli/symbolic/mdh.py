@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import casadi as ca
 
 from ..chain import Chain, Entry, Joint, JointType, Placement, is_joint_marker
@@ -13,18 +15,28 @@ def resolve(entry: Entry, rho: dict[str, ca.SX]) -> ca.SX | float:
     return entry
 
 
+def cos_sin(a):
+    """cos and sin; exact 0/1/-1 for numeric multiples of pi/2 (so structural zeros stay zero)."""
+    if isinstance(a, (int, float)):
+        k = round(a / (math.pi / 2))
+        if abs(a - k * math.pi / 2) < 1e-12:
+            return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[k % 4]
+        return math.cos(a), math.sin(a)
+    return ca.cos(a), ca.sin(a)
+
+
 def rot_x(a) -> ca.SX:
-    c, s = ca.cos(a), ca.sin(a)
+    c, s = cos_sin(a)
     return ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, c, -s), ca.horzcat(0, s, c))
 
 
 def rot_y(a) -> ca.SX:
-    c, s = ca.cos(a), ca.sin(a)
+    c, s = cos_sin(a)
     return ca.vertcat(ca.horzcat(c, 0, s), ca.horzcat(0, 1, 0), ca.horzcat(-s, 0, c))
 
 
 def rot_z(a) -> ca.SX:
-    c, s = ca.cos(a), ca.sin(a)
+    c, s = cos_sin(a)
     return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
 
 

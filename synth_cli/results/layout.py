@@ -1,0 +1,109 @@
+"""Every name of the results file in one place, and the (de)serialization of one structure.
+
+See docs/results-format.md for the documented layout.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import h5py
+import numpy as np
+
+from .record import Status, StructureResult
+
+FORMAT = "synth-results"
+FORMAT_VERSION = 1
+
+STRUCTURES = "structures"
+RANKING = "ranking"
+TRAJECTORY = "trajectory"
+TASK = "task"
+GRAVITY = "gravity"
+
+STR = h5py.string_dtype()
+
+_ARRAYS = {  # dataset path inside a structure group -> StructureResult attribute
+    "kinematics/rho": "rho",
+    "kinematics/base": "base",
+    "kinematics/q": "q",
+    "kinematics/qd": "qd",
+    "kinematics/qdd": "qdd",
+    "design/delta": "delta",
+    "design/rotor_inertia": "rotor_inertia_kgm2",
+    "dynamics/tau": "tau",
+}
+_COMPRESS = dict(compression="gzip", compression_opts=4, shuffle=True)
+
+
+def _dataset(group: h5py.Group, path: str, data) -> None:
+    data = np.asarray(data)
+    kw = _COMPRESS if data.size > 256 else {}
+    group.create_dataset(path, data=data, **kw)
+
+
+def checksum(result: StructureResult) -> str:
+    """sha256 over the arrays and the scalar fields, stored as an attribute and re-checked."""
+    h = hashlib.sha256()
+    h.update(json.dumps([result.name, result.status.value, result.message,
+                         repr(float(result.objective)), list(result.motor), list(result.gear),
+                         list(result.rho_names)]).encode())
+    for path, attr in _ARRAYS.items():
+        value = getattr(result, attr)
+        if value is not None:
+            h.update(path.encode())
+            h.update(np.ascontiguousarray(value, dtype=np.float64).tobytes())
+    for key in sorted(result.margins):
+        h.update(key.encode())
+        h.update(np.ascontiguousarray(result.margins[key], dtype=np.float64).tobytes())
+    return h.hexdigest()
+
+
+def write_structure(group: h5py.Group, r: StructureResult) -> None:
+    group.attrs["status"] = r.status.value
+    group.attrs["message"] = r.message
+    group.attrs["structure"] = json.dumps(r.structure)
+    group.attrs["objective"] = float(r.objective)
+    group.attrs["objectives"] = json.dumps({k: float(v) for k, v in r.objectives.items()})
+    group.attrs["attempts"] = int(r.attempts)
+    for stage, seconds in r.timings_s.items():
+        group.attrs[f"time_{stage}_s"] = float(seconds)
+    for path, attr in _ARRAYS.items():
+        value = getattr(r, attr)
+        if value is not None:
+            _dataset(group, path, np.asarray(value, dtype=np.float64))
+    if "kinematics/rho" in group:
+        group["kinematics/rho"].attrs["names"] = json.dumps(list(r.rho_names))
+    if r.motor:
+        group.create_dataset("design/motor", data=np.array(r.motor, dtype=object), dtype=STR)
+        group.create_dataset("design/gear", data=np.array(r.gear, dtype=object), dtype=STR)
+    if np.isfinite(r.objective) and r.status is Status.OK:
+        group.create_dataset("design/objective", data=float(r.objective))
+    for key, value in r.margins.items():
+        _dataset(group, f"margins/{key}", np.asarray(value, dtype=np.float64))
+    group.attrs["sha256"] = checksum(r)
+
+
+def read_structure(group: h5py.Group, name: str) -> StructureResult:
+    """Read one structure group; raises ValueError when its checksum does not match."""
+    a = group.attrs
+    r = StructureResult(name=name, status=Status(a["status"]), message=str(a["message"]),
+                        structure=json.loads(a["structure"]), objective=float(a["objective"]),
+                        objectives=json.loads(a.get("objectives", "{}")),
+                        attempts=int(a.get("attempts", 1)))
+    r.timings_s = {k[5:-2]: float(v) for k, v in a.items()
+                   if k.startswith("time_") and k.endswith("_s")}
+    for path, attr in _ARRAYS.items():
+        if path in group:
+            setattr(r, attr, group[path][()])
+    if "kinematics/rho" in group:
+        r.rho_names = tuple(json.loads(group["kinematics/rho"].attrs["names"]))
+    if "design/motor" in group:
+        r.motor = tuple(s.decode() if isinstance(s, bytes) else s for s in group["design/motor"][()])
+        r.gear = tuple(s.decode() if isinstance(s, bytes) else s for s in group["design/gear"][()])
+    if "margins" in group:
+        r.margins = {k: group["margins"][k][()] for k in group["margins"]}
+    if a.get("sha256") != checksum(r):
+        raise ValueError(f"structure {name}: stored checksum does not match its data")
+    return r

@@ -1,0 +1,52 @@
+"""The result of one structure, as the pipeline hands it to the writer."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+class Status(enum.Enum):
+    OK = "ok"
+    INFEASIBLE = "infeasible"
+    FAILED = "failed"
+
+
+@dataclass
+class StructureResult:
+    """Everything stored for one structure. Arrays are None when the stage was not reached.
+
+    rho / rho_names: kinematic parameters; base: 4 x 4 base placement in the world frame;
+    q, qd, qdd: N_T x n; delta: 10 n (links, drives, payload); rotor_inertia_kgm2: n (reflected
+    to the joint); motor, gear: component names per joint; tau: N_T x n joint torques of the
+    final design; margins: constraint name -> per-joint margin (1 - used/limit, >= 0 feasible).
+    """
+
+    name: str
+    status: Status
+    message: str = ""
+    structure: dict = field(default_factory=dict)
+    timings_s: dict[str, float] = field(default_factory=dict)
+    objective: float = float("inf")
+    rho: np.ndarray | None = None
+    rho_names: tuple[str, ...] = ()
+    base: np.ndarray | None = None
+    q: np.ndarray | None = None
+    qd: np.ndarray | None = None
+    qdd: np.ndarray | None = None
+    delta: np.ndarray | None = None
+    rotor_inertia_kgm2: np.ndarray | None = None
+    motor: tuple[str, ...] = ()
+    gear: tuple[str, ...] = ()
+    tau: np.ndarray | None = None
+    margins: dict[str, np.ndarray] = field(default_factory=dict)
+    objectives: dict[str, float] = field(default_factory=dict)
+    attempts: int = 1
+
+    @property
+    def sort_key(self):
+        order = {Status.OK: 0, Status.INFEASIBLE: 1, Status.FAILED: 2}
+        return (order[self.status], self.objective if np.isfinite(self.objective) else np.inf,
+                self.name)

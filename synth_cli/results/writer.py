@@ -1,0 +1,177 @@
+"""Writing the results file so that a run killed at any moment loses nothing.
+
+Each finished structure is first written to its own shard `<results>.parts/<name>.h5` under a
+temporary name and moved into place (atomic). The results file itself is rebuilt from the
+header and all shards into a temporary file that replaces it atomically, so the file on disk is
+always a complete, readable HDF5 file; it lags behind the shards by at most a few seconds
+during a run (rebuilds are throttled) and is final when the run ends, after which the shard
+folder is removed. `--resume` reads both and skips every finished structure.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .. import __version__
+from ..errors import CacheError, ConfigError
+from . import layout as L
+from .record import StructureResult
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class RunHeader:
+    """What identifies a run: resuming requires the same task (by hash) and seed."""
+
+    seed: int
+    task_text: str
+    task_sha256: str
+    trajectory: dict[str, np.ndarray]
+    gravity: np.ndarray
+    structures: tuple[str, ...]
+
+
+def _write_header(f: h5py.File, header: RunHeader, complete: bool) -> None:
+    f.attrs["format"] = L.FORMAT
+    f.attrs["format_version"] = L.FORMAT_VERSION
+    f.attrs["synth_version"] = __version__
+    f.attrs["seed"] = int(header.seed)
+    f.attrs["task_sha256"] = header.task_sha256
+    f.attrs["complete"] = bool(complete)
+    f.attrs["structures_requested"] = np.array(header.structures, dtype=object).astype(L.STR) \
+        if header.structures else np.array([], dtype=L.STR)
+    f.create_dataset(L.TASK, data=header.task_text, dtype=L.STR)
+    traj = f.create_group(L.TRAJECTORY)
+    for key, value in header.trajectory.items():
+        traj.create_dataset(key, data=np.asarray(value, dtype=np.float64))
+    f.create_dataset(L.GRAVITY, data=np.asarray(header.gravity, dtype=np.float64))
+
+
+def _check_identity(path: Path, attrs, header: RunHeader) -> None:
+    if attrs.get("format") != L.FORMAT:
+        raise ConfigError(f"{path}: not a synth results file; use --overwrite to replace it")
+    if int(attrs.get("format_version", -1)) != L.FORMAT_VERSION:
+        raise ConfigError(f"{path}: results format version {attrs.get('format_version')} "
+                          f"cannot be resumed by this synth (version {L.FORMAT_VERSION})")
+    if attrs.get("task_sha256") != header.task_sha256 or int(attrs.get("seed")) != header.seed:
+        raise ConfigError(f"{path}: written for another task or seed; resume needs the same "
+                          f"task file and --seed, or use --overwrite")
+
+
+class ResultsWriter:
+    def __init__(self, path, header: RunHeader, *, resume: bool = False,
+                 overwrite: bool = False, min_rebuild_interval_s: float = 2.0):
+        self.path = Path(path)
+        self.parts = self.path.with_name(self.path.name + ".parts")
+        self.header = header
+        self.min_interval = min_rebuild_interval_s
+        self._last_rebuild = 0.0
+        self._rebuild_cost = 0.0
+        self.results: dict[str, StructureResult] = {}
+        folder = self.path.parent
+        if not folder.is_dir():
+            raise ConfigError(f"{self.path}: output folder {folder} does not exist")
+        if not os.access(folder, os.W_OK):
+            raise ConfigError(f"{self.path}: output folder {folder} is not writable")
+        exists = self.path.exists() or self.parts.exists()
+        if exists and not (resume or overwrite):
+            raise ConfigError(f"{self.path} exists; use --resume to complete it or --overwrite "
+                              f"to replace it")
+        if overwrite and not resume:
+            shutil.rmtree(self.parts, ignore_errors=True)
+        elif resume:
+            self._load_existing()
+        self.parts.mkdir(exist_ok=True)
+
+    # -- resume --------------------------------------------------------------------------
+    def _load_existing(self) -> None:
+        if self.path.exists():
+            try:
+                with h5py.File(self.path, "r") as f:
+                    _check_identity(self.path, f.attrs, self.header)
+                    for name in f.get(L.STRUCTURES, {}):
+                        try:
+                            self.results[name] = L.read_structure(f[L.STRUCTURES][name], name)
+                        except (ValueError, KeyError, OSError) as exc:
+                            log.warning("%s: structure %s is unreadable (%s); recomputing it",
+                                        self.path, name, exc)
+            except OSError as exc:
+                raise CacheError(f"{self.path}: unreadable results file ({exc}); use "
+                                 f"--overwrite to start again") from None
+        if self.parts.is_dir():
+            for shard in sorted(self.parts.glob("*.h5")):
+                try:
+                    with h5py.File(shard, "r") as f:
+                        _check_identity(shard, f.attrs, self.header)
+                        name = f.attrs["name"]
+                        self.results[name] = L.read_structure(f["structure"], name)
+                except ConfigError:
+                    raise
+                except (ValueError, KeyError, OSError) as exc:
+                    log.warning("%s: unreadable shard (%s); recomputing it", shard, exc)
+                    shard.unlink(missing_ok=True)
+
+    def done(self) -> set[str]:
+        return set(self.results)
+
+    # -- writing -------------------------------------------------------------------------
+    def _shard_path(self, name: str) -> Path:
+        return self.parts / f"{name}.h5"
+
+    def _write_shard(self, r: StructureResult) -> None:
+        target = self._shard_path(r.name)
+        tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+        with h5py.File(tmp, "w") as f:
+            f.attrs["format"] = L.FORMAT
+            f.attrs["format_version"] = L.FORMAT_VERSION
+            f.attrs["task_sha256"] = self.header.task_sha256
+            f.attrs["seed"] = int(self.header.seed)
+            f.attrs["name"] = r.name
+            L.write_structure(f.create_group("structure"), r)
+        os.replace(tmp, target)
+
+    def add(self, r: StructureResult) -> None:
+        self._write_shard(r)
+        self.results[r.name] = r
+        if time.monotonic() - self._last_rebuild >= max(self.min_interval,
+                                                        5 * self._rebuild_cost):
+            self.rebuild(complete=False)
+
+    def ranking(self) -> list[StructureResult]:
+        return sorted(self.results.values(), key=lambda r: r.sort_key)
+
+    def rebuild(self, complete: bool) -> None:
+        start = time.monotonic()
+        tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp")
+        with h5py.File(tmp, "w") as f:
+            _write_header(f, self.header, complete)
+            group = f.create_group(L.STRUCTURES)
+            for name in sorted(self.results):
+                L.write_structure(group.create_group(name), self.results[name])
+            ranked = self.ranking()
+            rank = f.create_group(L.RANKING)
+            rank.create_dataset("names", data=np.array([r.name for r in ranked], dtype=object),
+                                dtype=L.STR)
+            rank.create_dataset("status", data=np.array([r.status.value for r in ranked],
+                                                        dtype=object), dtype=L.STR)
+            rank.create_dataset("objective", data=np.array([r.objective for r in ranked],
+                                                           dtype=np.float64))
+        os.replace(tmp, self.path)
+        self._last_rebuild = time.monotonic()
+        self._rebuild_cost = self._last_rebuild - start
+
+    def finalize(self) -> None:
+        """Write the complete file and remove the shards."""
+        missing = set(self.header.structures) - set(self.results)
+        self.rebuild(complete=not missing)
+        if not missing:
+            shutil.rmtree(self.parts, ignore_errors=True)

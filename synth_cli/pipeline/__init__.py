@@ -1,0 +1,1 @@
+"""The loops joined: per-structure jobs, executors, the run."""

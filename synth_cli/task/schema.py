@@ -1,0 +1,144 @@
+"""A task as typed data: frozen dataclasses and enums, built by `load.load_task`.
+
+Poses are given in the world frame. A waypoint lists the task coordinates of its DoF:
+2T1R `[x, y, yaw]` (the motion plane is the world x-y plane, z = 0), 3T1R `[x, y, z, yaw]`,
+3T3R `[x, y, z, roll, pitch, yaw]` with R = RotZ(yaw) RotY(pitch) RotX(roll). SI units.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..dof import TaskDoF
+
+Vec3 = tuple[float, float, float]
+Range = tuple[float, float]
+
+
+class Profile(enum.Enum):
+    """Time law of one rest-to-rest segment between waypoints."""
+
+    QUINTIC = "quintic"
+    TRAPEZOIDAL = "trapezoidal"
+
+
+class Hessian(enum.Enum):
+    EXACT = "exact"
+    LIMITED_MEMORY = "limited-memory"
+
+
+@dataclass(frozen=True)
+class Waypoints:
+    """Poses joined by rest-to-rest segments, straight in position, geodesic in orientation.
+
+    Segment durations come from `durations_s` when given, else from the velocity and
+    acceleration limits (the slower of translation and rotation decides)."""
+
+    poses: tuple[tuple[float, ...], ...]
+    profile: Profile = Profile.QUINTIC
+    max_velocity_m_s: float = 0.5
+    max_acceleration_m_s2: float = 2.0
+    max_angular_velocity_rad_s: float = 1.5
+    max_angular_acceleration_rad_s2: float = 6.0
+    durations_s: tuple[float, ...] | None = None
+
+
+@dataclass(frozen=True)
+class CsvSamples:
+    """Samples read from a CSV file with header `t,x,y,z,roll,pitch,yaw` (s, m, rad)."""
+
+    path: Path
+
+
+@dataclass(frozen=True)
+class Payload:
+    mass_kg: float = 0.0
+    com_m: Vec3 = (0.0, 0.0, 0.0)  # in the end-effector frame
+    inertia_kgm2: tuple[Vec3, Vec3, Vec3] = ((0.0, 0.0, 0.0),) * 3  # about the centre of mass
+
+
+@dataclass(frozen=True)
+class BaseRegion:
+    """Box for the base origin in the world frame; a coordinate with lo == hi is fixed."""
+
+    x_m: Range = (0.0, 0.0)
+    y_m: Range = (0.0, 0.0)
+    z_m: Range = (0.0, 0.0)
+    yaw_free: bool = True
+    yaw_rad: float = 0.0  # used when yaw_free is false
+
+
+@dataclass(frozen=True)
+class LinkLengths:
+    """Bounds of the free length parameters by MDH kind: `a` (and `b`) and `d`."""
+
+    a_m: Range = (0.05, 1.0)
+    d_m: Range = (-1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    revolute_rad: Range = (-170 * math.pi / 180, 170 * math.pi / 180)
+    prismatic_m: Range = (-0.5, 0.5)
+
+
+@dataclass(frozen=True)
+class Conditioning:
+    """Bound of the 2-norm condition number of the task Jacobian, translational rows divided
+    by `characteristic_length_m`; checked along the whole trajectory."""
+
+    max_condition: float = 50.0
+    characteristic_length_m: float = 0.5
+
+
+@dataclass(frozen=True)
+class ObjectiveWeights:
+    effort: float = 1.0
+    size: float = 0.1
+    joint_velocity: float = 0.0
+    condition: float = 0.0
+    effort_reference_nm: float = 10.0
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    starts: int = 8
+    candidates: int = 3
+    keypoints: int = 20
+    max_iter: int = 150
+    tol: float = 1e-6
+    constr_viol_tol: float = 1e-8
+    hessian: Hessian = Hessian.EXACT
+
+
+@dataclass(frozen=True)
+class Catalogs:
+    """Catalog files for loop 3 (paths resolved against the task file's folder)."""
+
+    motors: Path | None = None
+    gears: Path | None = None
+    linear_drives: Path | None = None
+    tubes: Path | None = None
+
+
+@dataclass(frozen=True)
+class Task:
+    name: str
+    dof: TaskDoF
+    trajectory: Waypoints | CsvSamples
+    n_samples: int = 1000
+    gravity_m_s2: Vec3 = (0.0, 0.0, -9.81)
+    payload: Payload = field(default_factory=Payload)
+    tool_offset_m: Vec3 = (0.0, 0.0, 0.0)  # end-effector origin in the last joint frame
+    base: BaseRegion = field(default_factory=BaseRegion)
+    link_lengths: LinkLengths = field(default_factory=LinkLengths)
+    joint_limits: JointLimits = field(default_factory=JointLimits)
+    conditioning: Conditioning = field(default_factory=Conditioning)
+    objective: ObjectiveWeights = field(default_factory=ObjectiveWeights)
+    solver: SolverSettings = field(default_factory=SolverSettings)
+    seed: int = 0
+    catalogs: Catalogs = field(default_factory=Catalogs)
+    source: Path | None = None

@@ -1,0 +1,254 @@
+"""The compared methods. Each one turns k deltas into the k torque trajectories.
+
+`method.bind(deltas)` does the untimed preparation (output buffers, pointer binding) and
+returns the timed callable; `method.torques(deltas)` returns the result as (k, N, n) for the
+agreement check. What a timed call contains:
+
+- invdyn: per delta one compiled call of Newton-Euler over the whole trajectory (delta shared,
+  or beta = K delta with the base-parameter Newton-Euler, whichever is faster for the robot);
+- regmult: the regressor stack once, then per delta beta = K delta and the product with it;
+- regmult_batched: the regressor stack once, then B = K D for all deltas and one matrix-matrix
+  product (per joint in the non-zero layout), chunked when the output block would be huge;
+- pinocchio: per delta the inertias from delta, then `pin.rnea` looped over the samples.
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+
+from ..errors import SolveError
+from .pinref import PinocchioChain
+from .problem import Problem, StackLayout
+
+MAX_CHUNK_BYTES = 256 * 2**20
+
+
+class BoundCall:
+    """A compiled trajectory function with its arrays bound once; `rebind` swaps one pointer.
+
+    Removes the per-call argument checks (about 16 us) of `TrajectoryFunction.__call__`, so the
+    per-delta baseline pays only the C loop. Falls back to the checked call without a compiler.
+    """
+
+    def __init__(self, f, args, outs):
+        self.f = f
+        self.args = [np.ascontiguousarray(a, dtype=np.float64) for a in args]
+        self.outs = list(outs)
+        self.n = max([a.shape[0] for a in self.args if a.ndim == 2] or [1])
+        lib = getattr(f, "_lib", None)
+        self._loop = lib.synth_loop if lib is not None else None
+        if self._loop is not None:
+            self._ins = (ctypes.c_void_p * len(args))(*[a.ctypes.data for a in self.args])
+            self._in_stride = (ctypes.c_longlong * len(args))(
+                *[size if a.ndim == 2 else 0 for size, a in zip(f.in_sizes, self.args)])
+            self._outp = (ctypes.c_void_p * len(outs))(*[o.ctypes.data for o in self.outs])
+            self._out_stride = (ctypes.c_longlong * len(outs))(*[r * c for r, c in f.out_shapes])
+
+    def rebind(self, arg: int | None = None, value=None, out: int | None = None, buffer=None):
+        """Point input `arg` at `value` and/or output `out` at `buffer` (kept alive by caller)."""
+        if arg is not None:
+            self.args[arg] = value
+            if self._loop is not None:
+                self._ins[arg] = value.ctypes.data
+        if out is not None:
+            self.outs[out] = buffer
+            if self._loop is not None:
+                self._outp[out] = buffer.ctypes.data
+
+    def __call__(self):
+        if self._loop is None:
+            self.f(*self.args, out=self.outs)
+        elif self._loop(self.n, self._ins, self._in_stride, self._outp, self._out_stride,
+                        self.f.threads):
+            raise SolveError(f"{self.f.name}: evaluation failed")
+
+
+def _inputs(p: Problem):
+    k = p.kernels
+    return [p.q, p.qd, p.qdd, k.rho, p.gravity_mps2]
+
+
+class InvDyn:
+    name = "invdyn"
+
+    def __init__(self, problem: Problem, variant: str = "delta"):
+        if variant not in ("delta", "beta"):
+            raise ValueError(f"invdyn variant {variant!r}")
+        self.p, self.variant = problem, variant
+        k = problem.kernels
+        self.f = k.invdyn if variant == "delta" else k.invdyn_beta
+        self.K = k.base.K
+
+    def bind(self, deltas):
+        deltas = np.ascontiguousarray(deltas, dtype=float)
+        out = np.empty((len(deltas), self.p.n_samples, self.p.n))
+        first = deltas[0] if self.variant == "delta" else self.K @ deltas[0]
+        call = BoundCall(self.f, [*_inputs(self.p), first], [out[0]])
+        if self.variant == "delta":
+            def run():
+                for j in range(len(deltas)):
+                    call.rebind(5, deltas[j], 0, out[j])
+                    call()
+        else:
+            beta = np.empty(self.K.shape[0])
+            call.rebind(5, beta)
+
+            def run():
+                for j in range(len(deltas)):
+                    np.matmul(self.K, deltas[j], out=beta)
+                    call.rebind(out=0, buffer=out[j])
+                    call()
+        run.result = lambda: out
+        return run
+
+    def torques(self, deltas):
+        run = self.bind(deltas)
+        run()
+        return run.result()
+
+
+class _Stack:
+    """The regressor stack of one trajectory in one layout, and beta = K delta per block."""
+
+    def __init__(self, problem: Problem, layout: StackLayout):
+        k = problem.kernels
+        self.p, self.layout = problem, layout
+        n_s, n = problem.n_samples, problem.n
+        if layout is StackLayout.DENSE:
+            self.f = k.regressor_dense
+            self.bufs = self.f.out_arrays(n_s)                       # (N, n, dim beta)
+            self.blocks = [self.bufs[0].reshape(n_s * n, -1)]         # (N n, dim beta), no copy
+            self.K = k.base.K
+            self.offsets = [(0, k.base.n_beta)]
+        else:
+            self.f = k.regressor_nonzero
+            self.bufs = self.f.out_arrays(n_s)                       # n x (N, 1, nz_i)
+            self.blocks = [b.reshape(n_s, -1) for b in self.bufs]     # n x (N, nz_i)
+            cols = k.nonzero_columns
+            self.K = k.base.K[np.concatenate(cols)]                   # (sum nz, 10 n)
+            ends = np.cumsum([len(c) for c in cols])
+            self.offsets = list(zip(np.r_[0, ends[:-1]], ends))
+        self.compute = BoundCall(self.f, _inputs(problem), self.bufs)
+
+
+class RegMult:
+    name = "regmult"
+
+    def __init__(self, problem: Problem, layout: StackLayout = StackLayout.JOINT_NONZERO):
+        self.p, self.layout = problem, layout
+
+    def bind(self, deltas):
+        deltas = np.ascontiguousarray(deltas, dtype=float)
+        st = _Stack(self.p, self.layout)
+        n_s, n = self.p.n_samples, self.p.n
+        beta = np.empty(st.K.shape[0])
+        betas = [beta[a:b] for a, b in st.offsets]
+        if self.layout is StackLayout.DENSE:
+            out = np.empty((len(deltas), n_s * n))
+            outs = [[out[j]] for j in range(len(deltas))]
+        else:
+            out = np.empty((len(deltas), n, n_s))
+            outs = [list(out[j]) for j in range(len(deltas))]
+        pairs = list(zip(st.blocks, betas))
+
+        def run():
+            st.compute()
+            for j in range(len(deltas)):
+                np.matmul(st.K, deltas[j], out=beta)
+                for (block, b), o in zip(pairs, outs[j]):
+                    np.matmul(block, b, out=o)
+        if self.layout is StackLayout.DENSE:
+            run.result = lambda: out.reshape(len(deltas), n_s, n)
+        else:
+            run.result = lambda: out.transpose(0, 2, 1)
+        return run
+
+    def torques(self, deltas):
+        run = self.bind(deltas)
+        run()
+        return run.result()
+
+
+class RegMultBatched:
+    name = "regmult_batched"
+
+    def __init__(self, problem: Problem, layout: StackLayout = StackLayout.JOINT_NONZERO,
+                 max_chunk_bytes: int = MAX_CHUNK_BYTES):
+        self.p, self.layout, self.max_chunk_bytes = problem, layout, max_chunk_bytes
+
+    def bind(self, deltas):
+        deltas = np.ascontiguousarray(deltas, dtype=float)
+        st = _Stack(self.p, self.layout)
+        n_s, n, k = self.p.n_samples, self.p.n, len(deltas)
+        width = max(1, min(k, self.max_chunk_bytes // (8 * n_s * n)))
+        chunks = []
+        for c0 in range(0, k, width):
+            c1 = min(k, c0 + width)
+            bmat = np.empty((st.K.shape[0], c1 - c0))
+            rows = [bmat[a:b] for a, b in st.offsets]
+            if self.layout is StackLayout.DENSE:
+                out = np.empty((n_s * n, c1 - c0))
+                outs = [out]
+            else:
+                out = np.empty((n, n_s, c1 - c0))
+                outs = list(out)
+            chunks.append((deltas[c0:c1].T, bmat, list(zip(st.blocks, rows, outs)), out))
+
+        def run():
+            st.compute()
+            for dt, bmat, triples, _ in chunks:
+                np.matmul(st.K, dt, out=bmat)
+                for block, rows, o in triples:
+                    np.matmul(block, rows, out=o)
+
+        def result():
+            parts = []
+            for *_, out in chunks:
+                if self.layout is StackLayout.DENSE:
+                    parts.append(out.reshape(n_s, n, -1).transpose(2, 0, 1))
+                else:
+                    parts.append(out.transpose(2, 1, 0))
+            return np.concatenate(parts, axis=0)
+        run.result = result
+        return run
+
+    def torques(self, deltas):
+        run = self.bind(deltas)
+        run()
+        return run.result()
+
+
+class Pinocchio:
+    name = "pinocchio"
+
+    def __init__(self, problem: Problem):
+        k = problem.kernels
+        self.p = problem
+        self.chain = PinocchioChain(k.chain, k.rho, problem.gravity_mps2)
+        self.rows = (list(problem.q), list(problem.qd), list(problem.qdd))
+
+    def bind(self, deltas):
+        deltas = np.ascontiguousarray(deltas, dtype=float)
+        out = np.empty((len(deltas), self.p.n_samples, self.p.n))
+
+        def run():
+            for j in range(len(deltas)):
+                self.chain.set_delta(deltas[j])
+                self.chain.rnea_loop(*self.rows, out[j])
+        run.result = lambda: out
+        return run
+
+    def torques(self, deltas):
+        run = self.bind(deltas)
+        run()
+        return run.result()
+
+
+def relative_deviation(a, ref) -> float:
+    """max |a - ref| / max |ref| over all deltas, samples and joints."""
+    a, ref = np.asarray(a), np.asarray(ref)
+    if a.shape != ref.shape:
+        raise SolveError(f"torque arrays of shapes {a.shape} and {ref.shape} differ")
+    return float(np.abs(a - ref).max() / max(np.abs(ref).max(), 1e-300))

@@ -27,6 +27,7 @@ STR = h5py.string_dtype()
 _ARRAYS = {  # dataset path inside a structure group -> StructureResult attribute
     "kinematics/rho": "rho",
     "kinematics/base": "base",
+    "kinematics/ee": "ee",
     "kinematics/q": "q",
     "kinematics/qd": "qd",
     "kinematics/qdd": "qdd",

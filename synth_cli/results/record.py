@@ -19,6 +19,7 @@ class StructureResult:
     """Everything stored for one structure. Arrays are None when the stage was not reached.
 
     rho / rho_names: kinematic parameters; base: 4 x 4 base placement in the world frame;
+    ee: 4 x 4 end-effector frame relative to the last link frame;
     q, qd, qdd: N_T x n; delta: 10 n (links, drives, payload); rotor_inertia_kgm2: n (reflected
     to the joint); motor, gear: component names per joint; tau: N_T x n joint torques of the
     final design; margins: constraint name -> per-joint margin (1 - used/limit, >= 0 feasible).
@@ -33,6 +34,7 @@ class StructureResult:
     rho: np.ndarray | None = None
     rho_names: tuple[str, ...] = ()
     base: np.ndarray | None = None
+    ee: np.ndarray | None = None
     q: np.ndarray | None = None
     qd: np.ndarray | None = None
     qdd: np.ndarray | None = None

@@ -1,0 +1,1 @@
+"""Exports of optimized robots for other tools."""

@@ -1,0 +1,131 @@
+"""URDF of an optimized robot from its stored result.
+
+Tree: `world` -> fixed joint `base_joint` (the base placement) -> `base_link` -> joints
+`joint1..n` (revolute or prismatic about local z; origin = the constant part of the MDH
+transform) -> links `link1..n` (inertial from delta) -> fixed joint `ee_joint` -> `ee`.
+The motor rotor and gear-input inertia reflected to joint i (`design/rotor_inertia`) has no
+URDF element; it is written as `<synth:armature value="..."/>` inside the joint (ignored by
+URDF parsers; set Pinocchio's `model.armature` from it, see `read_armature`).
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+from ..chain import Joint, JointType, is_joint_marker
+from ..results.record import StructureResult
+from ..symbolic.inertia import delta_to_barycentric
+
+NS = "https://github.com/synth/urdf"
+
+
+def _rpy(r: np.ndarray) -> tuple[float, float, float]:
+    """URDF roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    pitch = math.atan2(-r[2, 0], math.hypot(r[0, 0], r[1, 0]))
+    if abs(math.cos(pitch)) < 1e-12:  # gimbal lock: put everything into yaw
+        return 0.0, pitch, math.atan2(-r[0, 1], r[1, 1])
+    return math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])
+
+
+def _origin(parent: ET.Element, t: np.ndarray) -> None:
+    ET.SubElement(parent, "origin", xyz=" ".join(f"{v:.17g}" for v in t[:3, 3]),
+                  rpy=" ".join(f"{v:.17g}" for v in _rpy(t[:3, :3])))
+
+
+def _h(rot=None, p=(0.0, 0.0, 0.0)) -> np.ndarray:
+    m = np.eye(4)
+    if rot is not None:
+        m[:3, :3] = rot
+    m[:3, 3] = p
+    return m
+
+
+def _rz(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def _rx(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def joint_origin(joint: Joint, rho: dict[str, float]) -> np.ndarray:
+    """The constant part of the MDH transform of one joint (offset included)."""
+    def v(x):
+        if isinstance(x, str):
+            return 0.0 if is_joint_marker(x) else rho[x]
+        return float(x)
+
+    theta, d = v(joint.theta), v(joint.d)
+    if joint.type is JointType.R:
+        theta += v(joint.offset)
+    else:
+        d += v(joint.offset)
+    return (_h(_rz(v(joint.beta))) @ _h(p=(0, 0, v(joint.b))) @ _h(_rx(v(joint.alpha)))
+            @ _h(p=(v(joint.a), 0, 0)) @ _h(_rz(theta)) @ _h(p=(0, 0, d)))
+
+
+def _inertial(link: ET.Element, delta_i: np.ndarray) -> None:
+    m, c, ic = delta_to_barycentric(delta_i)
+    inertial = ET.SubElement(link, "inertial")
+    ET.SubElement(inertial, "origin", xyz=" ".join(f"{x:.17g}" for x in c), rpy="0 0 0")
+    ET.SubElement(inertial, "mass", value=f"{m:.17g}")
+    ET.SubElement(inertial, "inertia", ixx=f"{ic[0, 0]:.17g}", ixy=f"{ic[0, 1]:.17g}",
+                  ixz=f"{ic[0, 2]:.17g}", iyy=f"{ic[1, 1]:.17g}", iyz=f"{ic[1, 2]:.17g}",
+                  izz=f"{ic[2, 2]:.17g}")
+
+
+def to_urdf(result: StructureResult, joint_limits=None) -> str:
+    """URDF text. joint_limits: per joint (lower, upper, effort, velocity); generous defaults."""
+    if result.delta is None or result.rho is None or result.base is None:
+        raise ValueError(f"structure {result.name} has no final design to export")
+    joints = [Joint(j["type"], **{k: j[k] for k in
+                                   ("beta", "b", "alpha", "a", "theta", "d", "offset")})
+              for j in result.structure["joints"]]
+    rho = dict(zip(result.rho_names, np.ravel(result.rho)))
+    n = len(joints)
+    ET.register_namespace("synth", NS)
+    robot = ET.Element("robot", name=result.name)
+    ET.SubElement(robot, "link", name="world")
+    ET.SubElement(robot, "link", name="base_link")
+    base = ET.SubElement(robot, "joint", name="base_joint", type="fixed")
+    ET.SubElement(base, "parent", link="world")
+    ET.SubElement(base, "child", link="base_link")
+    _origin(base, np.asarray(result.base))
+    parent = "base_link"
+    armature = np.zeros(n) if result.rotor_inertia_kgm2 is None else result.rotor_inertia_kgm2
+    for i, joint in enumerate(joints):
+        link = ET.SubElement(robot, "link", name=f"link{i + 1}")
+        _inertial(link, np.asarray(result.delta)[10 * i:10 * i + 10])
+        kind = "revolute" if joint.type is JointType.R else "prismatic"
+        el = ET.SubElement(robot, "joint", name=f"joint{i + 1}", type=kind)
+        ET.SubElement(el, "parent", link=parent)
+        ET.SubElement(el, "child", link=f"link{i + 1}")
+        _origin(el, joint_origin(joint, rho))
+        ET.SubElement(el, "axis", xyz="0 0 1")
+        lo, hi, effort, vel = (joint_limits[i] if joint_limits is not None else
+                               ((-math.pi, math.pi, 1e6, 1e3) if kind == "revolute"
+                                else (-10.0, 10.0, 1e6, 1e3)))
+        ET.SubElement(el, "limit", lower=f"{lo:.17g}", upper=f"{hi:.17g}",
+                      effort=f"{effort:.17g}", velocity=f"{vel:.17g}")
+        ET.SubElement(el, f"{{{NS}}}armature", value=f"{float(armature[i]):.17g}")
+        parent = f"link{i + 1}"
+    ee_link = ET.SubElement(robot, "link", name="ee")
+    del ee_link
+    ee = ET.SubElement(robot, "joint", name="ee_joint", type="fixed")
+    ET.SubElement(ee, "parent", link=parent)
+    ET.SubElement(ee, "child", link="ee")
+    _origin(ee, np.eye(4) if result.ee is None else np.asarray(result.ee))
+    ET.indent(robot)
+    return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
+
+
+def read_armature(urdf_text: str) -> dict[str, float]:
+    """joint name -> armature (reflected rotor inertia) from a URDF written by `to_urdf`."""
+    root = ET.fromstring(urdf_text)
+    return {j.get("name"): float(a.get("value")) for j in root.iter("joint")
+            for a in j.iter(f"{{{NS}}}armature")}

@@ -1,0 +1,171 @@
+"""`synth run`: every structure of the task through loops 2 and 3, results written as they come.
+
+This module only orchestrates: it validates everything before any output is touched, hands
+one job per structure to an executor, and gives each finished structure to the results writer.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import yaml
+
+from ..errors import ConfigError
+from ..results import ResultsWriter, Status, StructureResult
+from ..results.writer import RunHeader
+from .executor import Job, make_executor
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    output: Path
+    workers: int | None = None
+    scheduler: str | None = None
+    seed: int | None = None
+    resume: bool = False
+    overwrite: bool = False
+    structures: tuple[str, ...] | None = None
+    cache: Path | None = None
+    progress: bool = True
+
+
+@dataclass(frozen=True)
+class JobSpec:
+    """What a worker needs for one structure: small, picklable, no arrays."""
+
+    task_text: str
+    task_path: str
+    structure: str
+    seed: int
+    cache: str | None
+
+
+@dataclass
+class RunSummary:
+    output: Path
+    ranking: list[StructureResult]
+    computed: int
+    skipped: int
+    wall_s: float
+
+    def counts(self) -> dict[str, int]:
+        out = {s.value: 0 for s in Status}
+        for r in self.ranking:
+            out[r.status.value] += 1
+        return out
+
+
+class Interrupted(Exception):
+    """Ctrl-C during a run; the results so far are on disk."""
+
+    def __init__(self, output: Path, done: int, total: int):
+        super().__init__(f"interrupted after {done} of {total} structures; results so far are "
+                         f"in {output}. Resume with the same command and --resume")
+        self.output = output
+
+
+def _file_sha(path) -> str | None:
+    if path is None:
+        return None
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def normalized_task_text(task) -> str:
+    """The task as canonical JSON, catalog and CSV contents identified by their sha256."""
+    data = dataclasses.asdict(task)
+    data.pop("source", None)
+    data["catalog_sha256"] = {k: _file_sha(v) for k, v in dataclasses.asdict(task.catalogs).items()}
+    path = getattr(task.trajectory, "path", None)
+    if path is not None:
+        data["trajectory_csv_sha256"] = _file_sha(path)
+    return json.dumps(data, sort_keys=True, indent=1, default=lambda o: getattr(o, "value", str(o)))
+
+
+def trajectory_arrays(traj) -> dict:
+    """The names of `trajectory/` in the results file."""
+    return {"t": traj.t_s, "position": traj.position_m, "rotation": traj.rotation,
+            "velocity": traj.velocity_m_s, "angular_velocity": traj.angular_velocity_rad_s,
+            "acceleration": traj.acceleration_m_s2,
+            "angular_acceleration": traj.angular_acceleration_rad_s2}
+
+
+def select_structures(task, names: tuple[str, ...] | None):
+    from ..structures import enumerate_structures, get_structure
+
+    if not names:
+        return enumerate_structures(task.dof)
+    picked = []
+    for name in names:
+        s = get_structure(name)
+        if s.dof is not task.dof:
+            raise ConfigError(f"--structures: {name} is a {s.dof.value} structure, the task "
+                              f"needs {task.dof.value}")
+        picked.append(s)
+    return tuple(picked)
+
+
+def default_job() -> Callable[[JobSpec], StructureResult]:
+    from .job import run_structure
+
+    return run_structure
+
+
+def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult] | None = None,
+        progress_factory=None) -> RunSummary:
+    from ..task import build_trajectory, load_task
+
+    start = time.monotonic()
+    task_path = Path(task_path)
+    task = load_task(task_path)
+    seed = task.seed if options.seed is None else options.seed
+    structures = select_structures(task, options.structures)
+    names = tuple(s.name for s in structures)
+    traj = build_trajectory(task)
+    text = normalized_task_text(task)
+    header = RunHeader(seed=seed, task_text=text,
+                       task_sha256=hashlib.sha256(text.encode()).hexdigest(),
+                       trajectory=trajectory_arrays(traj), gravity=task.gravity_m_s2,
+                       structures=names)
+    executor = make_executor(options.workers, options.scheduler)
+    writer = ResultsWriter(options.output, header, resume=options.resume,
+                           overwrite=options.overwrite)
+    done = writer.done()
+    todo = [n for n in names if n not in done]
+    raw_text = task_path.read_text()
+    job = job or default_job()
+    jobs = [Job(n, job, JobSpec(task_text=raw_text, task_path=str(task_path.resolve()),
+                                structure=n, seed=seed,
+                                cache=str(options.cache) if options.cache else None))
+            for n in todo]
+    bar = progress_factory(total=len(names), initial=len(names) - len(todo)) \
+        if progress_factory else None
+    computed = 0
+    try:
+        for outcome in executor.run(jobs):
+            result = outcome.value if not outcome.error else StructureResult(
+                name=outcome.key, status=Status.FAILED, message=outcome.error)
+            result.attempts = outcome.attempts
+            writer.add(result)
+            computed += 1
+            if bar is not None:
+                bar.set_postfix_str(f"{result.name}: {result.status.value}")
+                bar.update(1)
+    except KeyboardInterrupt:
+        writer.rebuild(complete=False)
+        raise Interrupted(options.output, len(writer.done()), len(names)) from None
+    finally:
+        if bar is not None:
+            bar.close()
+        executor.close()
+    writer.finalize()
+    return RunSummary(output=options.output, ranking=writer.ranking(), computed=computed,
+                      skipped=len(names) - len(todo), wall_s=time.monotonic() - start)

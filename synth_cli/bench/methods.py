@@ -226,7 +226,7 @@ class Pinocchio:
     def __init__(self, problem: Problem):
         k = problem.kernels
         self.p = problem
-        self.chain = PinocchioChain(k.chain, k.rho, problem.gravity_mps2)
+        self.chain = PinocchioChain(k.chain, k.rho, problem.gravity_mps2, k.delta0)
         self.rows = (list(problem.q), list(problem.qd), list(problem.qdd))
 
     def bind(self, deltas):

@@ -16,6 +16,10 @@ COMMANDS = {
     "table": "synth_cli.cli.table:table",
     "structures": "synth_cli.cli.structures:structures",
     "bench": "synth_cli.cli.bench:bench",
+    "run": "synth_cli.cli.run:run",
+    "show": "synth_cli.cli.show:show",
+    "plot": "synth_cli.cli.plot:plot",
+    "export-urdf": "synth_cli.cli.export_urdf:export_urdf",
 }
 
 

@@ -17,22 +17,15 @@ import numpy as np
 
 from ..chain import Joint, JointType, is_joint_marker
 from ..results.record import StructureResult
+from ..results.robot import joints_of, rpy
 from ..symbolic.inertia import delta_to_barycentric
 
 NS = "https://github.com/synth/urdf"
 
 
-def _rpy(r: np.ndarray) -> tuple[float, float, float]:
-    """URDF roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    pitch = math.atan2(-r[2, 0], math.hypot(r[0, 0], r[1, 0]))
-    if abs(math.cos(pitch)) < 1e-12:  # gimbal lock: put everything into yaw
-        return 0.0, pitch, math.atan2(-r[0, 1], r[1, 1])
-    return math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])
-
-
 def _origin(parent: ET.Element, t: np.ndarray) -> None:
     ET.SubElement(parent, "origin", xyz=" ".join(f"{v:.17g}" for v in t[:3, 3]),
-                  rpy=" ".join(f"{v:.17g}" for v in _rpy(t[:3, :3])))
+                  rpy=" ".join(f"{v:.17g}" for v in rpy(t[:3, :3])))
 
 
 def _h(rot=None, p=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -83,9 +76,7 @@ def to_urdf(result: StructureResult, joint_limits=None) -> str:
     """URDF text. joint_limits: per joint (lower, upper, effort, velocity); generous defaults."""
     if result.delta is None or result.rho is None or result.base is None:
         raise ValueError(f"structure {result.name} has no final design to export")
-    joints = [Joint(j["type"], **{k: j[k] for k in
-                                   ("beta", "b", "alpha", "a", "theta", "d", "offset")})
-              for j in result.structure["joints"]]
+    joints = joints_of(result)
     rho = dict(zip(result.rho_names, np.ravel(result.rho)))
     n = len(joints)
     ET.register_namespace("synth", NS)

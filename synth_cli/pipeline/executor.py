@@ -55,7 +55,7 @@ class InlineExecutor:
 
 
 class ProcessExecutor:
-    """A process pool; a broken pool (a worker killed) is replaced and unfinished jobs resubmitted."""
+    """A process pool; a broken pool (a dead worker) is replaced, unfinished jobs resubmitted."""
 
     def __init__(self, workers: int):
         if workers < 1:

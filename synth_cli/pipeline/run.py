@@ -15,7 +15,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-import yaml
 
 from ..errors import ConfigError
 from ..results import ResultsWriter, Status, StructureResult

@@ -101,10 +101,14 @@ def read_structure(group: h5py.Group, name: str) -> StructureResult:
     if "kinematics/rho" in group:
         r.rho_names = tuple(json.loads(group["kinematics/rho"].attrs["names"]))
     if "design/motor" in group:
-        r.motor = tuple(s.decode() if isinstance(s, bytes) else s for s in group["design/motor"][()])
-        r.gear = tuple(s.decode() if isinstance(s, bytes) else s for s in group["design/gear"][()])
+        r.motor = tuple(_text(s) for s in group["design/motor"][()])
+        r.gear = tuple(_text(s) for s in group["design/gear"][()])
     if "margins" in group:
         r.margins = {k: group["margins"][k][()] for k in group["margins"]}
     if a.get("sha256") != checksum(r):
         raise ValueError(f"structure {name}: stored checksum does not match its data")
     return r
+
+
+def _text(x) -> str:
+    return x.decode() if isinstance(x, bytes) else str(x)

@@ -1,0 +1,45 @@
+"""The optimized robot of a stored result as a synth Chain with numeric base and end effector."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..chain import MDH_KEYS, Chain, Joint, Placement
+from .record import StructureResult
+
+
+def rpy(r: np.ndarray) -> tuple[float, float, float]:
+    """(roll, pitch, yaw) with R = RotZ(yaw) RotY(pitch) RotX(roll) (also URDF's convention)."""
+    pitch = math.atan2(-r[2, 0], math.hypot(r[0, 0], r[1, 0]))
+    if abs(math.cos(pitch)) < 1e-12:  # gimbal lock: everything into yaw
+        return 0.0, pitch, math.atan2(-r[0, 1], r[1, 1])
+    return math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])
+
+
+def placement_of(t: np.ndarray | None) -> Placement:
+    if t is None:
+        return Placement()
+    t = np.asarray(t)
+    roll, pitch, yaw = rpy(t[:3, :3])
+    return Placement(x=t[0, 3], y=t[1, 3], z=t[2, 3], roll=roll, pitch=pitch, yaw=yaw)
+
+
+def joints_of(result: StructureResult) -> tuple[Joint, ...]:
+    return tuple(Joint(j["type"], **{k: j[k] for k in MDH_KEYS})
+                 for j in result.structure["joints"])
+
+
+def chain_of(result: StructureResult) -> tuple[Chain, np.ndarray]:
+    """(chain, rho): the structure's joints with the stored rho; base and end effector numeric."""
+    joints = joints_of(result)
+    rho = dict(zip(result.rho_names, map(float, np.ravel(result.rho))))
+    chain = Chain(result.name, joints, base=placement_of(result.base),
+                  ee=placement_of(result.ee), nominal={k: v for k, v in rho.items()
+                                                        if k in _params(joints)})
+    return chain, np.array(chain.rho_vector())
+
+
+def _params(joints) -> set[str]:
+    return set(Chain("tmp", joints).params)

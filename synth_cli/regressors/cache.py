@@ -1,0 +1,188 @@
+"""HDF5 cache of regressor stacks, one file per key.
+
+An entry is `<dir>/<key[:2]>/<key>.h5`, written to a temporary file in the same folder and moved
+into place with `os.replace`, so a reader sees either nothing or a complete file, whatever
+concurrent writers do and even when a writer is killed mid-write (its temporary file is left
+behind and removed later). Datasets are chunked and compressed (LZF with shuffle: about 3x smaller, fast to read). Every entry stores its key and
+a SHA-256 checksum of its arrays; an entry that fails either check, or cannot be read at all, is
+rebuilt with a warning and never used.
+
+Default folder: `$SYNTH_CACHE_DIR/regressors`, else `$XDG_CACHE_HOME/synth/regressors`, else
+`~/.cache/synth/regressors`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .. import __version__
+from ..errors import CacheError
+from ..symbolic import BaseParameters
+from .stack import FORMAT, RegressorStack, compute_stack, stack_key
+
+log = logging.getLogger(__name__)
+_ARRAYS = ("rho", "gravity", "q", "qd", "qdd", "t", "K", "independent", "zero_mask",
+           "phi_beta", "phi_wrench")
+_COMPRESSED = {"phi_beta", "phi_wrench", "q", "qd", "qdd"}
+STALE_TMP_S = 3600.0
+
+
+class CacheWarning(UserWarning):
+    """A cache entry was unusable and has been rebuilt."""
+
+
+def default_cache_dir() -> Path:
+    if os.environ.get("SYNTH_CACHE_DIR"):
+        return Path(os.environ["SYNTH_CACHE_DIR"]) / "regressors"
+    base = Path(os.environ["XDG_CACHE_HOME"]) if os.environ.get("XDG_CACHE_HOME") \
+        else Path.home() / ".cache"
+    return base / "synth" / "regressors"
+
+
+def _checksum(key: str, arrays: dict[str, np.ndarray | None]) -> str:
+    h = hashlib.sha256(key.encode())
+    for name in _ARRAYS:
+        a = arrays.get(name)
+        h.update(f"|{name}:".encode())
+        if a is not None:
+            a = np.ascontiguousarray(a)
+            h.update(f"{a.dtype.str}{a.shape}".encode())
+            h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def _stack_arrays(s: RegressorStack) -> dict[str, np.ndarray | None]:
+    return {"rho": s.rho, "gravity": s.gravity, "q": s.q, "qd": s.qd, "qdd": s.qdd, "t": s.t,
+            "K": s.base.K, "independent": np.asarray(s.base.independent, dtype=np.int64),
+            "zero_mask": np.asarray(s.base.zero_mask, dtype=bool), "phi_beta": s.phi_beta,
+            "phi_wrench": s.phi_wrench}
+
+
+class RegressorCache:
+    """Regressor stacks on disk, keyed by `stack_key`."""
+
+    def __init__(self, directory=None):
+        self.directory = Path(directory) if directory is not None else default_cache_dir()
+
+    def path(self, key: str) -> Path:
+        return self.directory / key[:2] / f"{key}.h5"
+
+    # -- reading ---------------------------------------------------------------------------
+    def load(self, key: str, chain) -> RegressorStack | None:
+        """The stored stack for `key`, or None when absent or unusable (with a warning)."""
+        path = self.path(key)
+        if not path.exists():
+            return None
+        try:
+            with h5py.File(path, "r") as f:
+                if f.attrs.get("key") != key or f.attrs.get("format") != FORMAT:
+                    raise CacheError(f"{path}: stored key does not match")
+                arrays = {name: (f[name][()] if name in f else None) for name in _ARRAYS}
+                names = tuple(str(x) for x in f.attrs["names"])
+                stored = f.attrs.get("checksum")
+        except (OSError, KeyError, ValueError, CacheError) as exc:
+            self._bad(path, f"unreadable ({exc})")
+            return None
+        if stored != _checksum(key, arrays):
+            self._bad(path, "checksum mismatch")
+            return None
+        base = BaseParameters(tuple(int(i) for i in arrays["independent"]), names,
+                              tuple(arrays["rho"].tolist()), arrays["K"], arrays["zero_mask"])
+        return RegressorStack(chain, arrays["rho"], arrays["gravity"], arrays["t"], arrays["q"],
+                              arrays["qd"], arrays["qdd"], base, arrays["phi_beta"],
+                              arrays["phi_wrench"], key, from_cache=True)
+
+    def _bad(self, path: Path, why: str) -> None:
+        msg = f"regressor cache entry {path} is {why}; rebuilding it"
+        log.warning(msg)
+        warnings.warn(msg, CacheWarning, stacklevel=3)
+
+    # -- writing ---------------------------------------------------------------------------
+    def store(self, stack: RegressorStack) -> Path:
+        path = self.path(stack.key)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            self._remove_stale(path.parent)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{stack.key[:16]}.",
+                                       suffix=".tmp")
+            os.close(fd)
+            try:
+                self._write(Path(tmp), stack)
+                fd = os.open(tmp, os.O_RDONLY)
+                try:
+                    os.fsync(fd)
+                finally:
+                    os.close(fd)
+                os.replace(tmp, path)
+            finally:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+        except OSError as exc:
+            raise CacheError(f"regressor cache {self.directory}: cannot write entry "
+                             f"{stack.key[:16]} ({exc})") from None
+        return path
+
+    @staticmethod
+    def _write(tmp: Path, stack: RegressorStack) -> None:
+        arrays = _stack_arrays(stack)
+        with h5py.File(tmp, "w") as f:
+            f.attrs["format"] = FORMAT
+            f.attrs["key"] = stack.key
+            f.attrs["synth_version"] = __version__
+            f.attrs["chain"] = repr(stack.chain)
+            f.attrs["names"] = np.array(stack.base.names, dtype=h5py.string_dtype())
+            for name, a in arrays.items():
+                if a is None:
+                    continue
+                if name in _COMPRESSED and a.size > 1024:
+                    chunks = (min(a.shape[0], 128),) + a.shape[1:]
+                    f.create_dataset(name, data=a, chunks=chunks, compression="lzf",
+                                     shuffle=True)
+                else:
+                    f.create_dataset(name, data=a)
+            f.attrs["checksum"] = _checksum(stack.key, arrays)
+
+    @staticmethod
+    def _remove_stale(folder: Path) -> None:
+        now = time.time()
+        for p in folder.glob(".*.tmp"):
+            try:
+                if now - p.stat().st_mtime > STALE_TMP_S:
+                    p.unlink()
+            except OSError:
+                pass
+
+
+def _resolve(cache) -> RegressorCache | None:
+    if cache is False:
+        return None
+    if isinstance(cache, RegressorCache):
+        return cache
+    return RegressorCache(cache)
+
+
+def regressor_stack(chain, rho, q, qd, qdd, gravity, t=None, *, cache=None,
+                    wrenches: bool = True) -> RegressorStack:
+    """The regressor stacks of a candidate, from the cache when present and valid.
+
+    cache: None (default folder), a folder path, a RegressorCache, or False (no cache).
+    """
+    store = _resolve(cache)
+    if store is None:
+        return compute_stack(chain, rho, q, qd, qdd, gravity, t, wrenches)
+    key = stack_key(chain, rho, q, qd, qdd, gravity, t, wrenches)
+    hit = store.load(key, chain)
+    if hit is not None:
+        return hit
+    stack = compute_stack(chain, rho, q, qd, qdd, gravity, t, wrenches)
+    store.store(stack)
+    return stack

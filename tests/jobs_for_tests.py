@@ -1,0 +1,37 @@
+"""Picklable jobs for executor tests (importable by spawned worker processes)."""
+
+from __future__ import annotations
+
+import os
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+
+def seeded_sum(arg):
+    seed, name = arg
+    rng = np.random.default_rng(np.random.SeedSequence([seed, zlib.crc32(name.encode())]))
+    return float(rng.normal(size=1000).sum())
+
+
+def die_once(arg):
+    """Kills its worker process the first time (marker file), succeeds the second time."""
+    marker, name = arg
+    marker = Path(marker)
+    if name == "victim" and not marker.exists():
+        marker.write_text("died")
+        os._exit(9)
+    return name
+
+
+def always_die(arg):
+    if arg == "victim":
+        os._exit(9)
+    return arg
+
+
+def raises(arg):
+    if arg == "bad":
+        raise RuntimeError("a bug in one job")
+    return arg

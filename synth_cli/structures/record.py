@@ -22,6 +22,7 @@ class Structure:
     free: tuple[str, ...]
     bounds: tuple[tuple[str, float, float], ...]
     ee_dof: str
+    rank_deficient: bool = False   # passes translational and rotational rank only separately
 
     @property
     def types(self) -> str:

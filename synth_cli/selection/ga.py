@@ -1,0 +1,112 @@
+"""A small integer genetic algorithm for one objective with constraints.
+
+(mu + lambda) survival with feasibility-first ranking (feasible designs by objective, then
+infeasible ones by summed violation), binary tournaments, uniform crossover, per-gene mutation
+(random reset or a step of one index, so neighbouring catalog parts are explored), and
+re-mutation of offspring that duplicate a design already seen in the population. Stops after
+`generations` or when the best design has not improved for `stall_generations`. Progress goes
+to an optional callback; randomness comes only from the generator passed in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class GAProgress:
+    generation: int
+    n_evaluations: int
+    best_objective: float      # inf while nothing is feasible
+    best_violation: float
+
+
+@dataclass(frozen=True, eq=False)
+class GAResult:
+    X: np.ndarray              # final population, ranked best first
+    f: np.ndarray
+    cv: np.ndarray
+    generations: int
+    n_evaluations: int
+    history: tuple[GAProgress, ...]
+
+
+def _rank(f, cv):
+    return np.lexsort((f, cv))
+
+
+def _keys(X) -> list[bytes]:
+    X = np.ascontiguousarray(X, dtype=np.int64)
+    return [row.tobytes() for row in X]
+
+
+def _mutate(X, upper, rate, rng):
+    X = X.copy()
+    hit = rng.random(X.shape) < rate
+    step = rng.random(X.shape) < 0.5
+    reset = rng.integers(0, upper, size=X.shape)
+    walk = np.clip(X + rng.choice(np.array([-1, 1]), size=X.shape), 0, upper - 1)
+    X[hit & ~step] = reset[hit & ~step]
+    X[hit & step] = walk[hit & step]
+    return X
+
+
+def run_ga(evaluate: Callable, upper, rng: np.random.Generator, *, population: int = 100,
+           generations: int = 100, stall_generations: int = 25, crossover_rate: float = 0.9,
+           mutation_rate: float | None = None, initial=None,
+           callback: Callable[[GAProgress], None] | None = None) -> GAResult:
+    """evaluate(X) -> (f (P,), cv (P,)), X integer (P, n_genes) with 0 <= X < upper."""
+    upper = np.asarray(upper, dtype=np.int64)
+    free = upper > 1
+    n_genes = upper.size
+    rate = mutation_rate if mutation_rate is not None else 1.0 / max(1, int(free.sum()))
+    X = rng.integers(0, upper, size=(population, n_genes))
+    if initial is not None:
+        init = np.atleast_2d(np.asarray(initial, dtype=np.int64))[:population]
+        X[:len(init)] = init
+    f, cv = evaluate(X)
+    n_eval = population
+    order = _rank(f, cv)
+    X, f, cv = X[order], f[order], cv[order]
+    history, best, stall, gen = [], (cv[0], f[0]), 0, 0
+    for gen in range(1, generations + 1):
+        a, b = rng.integers(0, population, size=(2, population))
+        parents = X[np.minimum(a, b)]                   # ranked population: lower index wins
+        mates = parents[rng.permutation(population)]
+        cross = (rng.random(population) < crossover_rate)[:, None] & \
+            (rng.random(X.shape) < 0.5)
+        kids = _mutate(np.where(cross, mates, parents), upper, rate, rng)
+        seen = set(_keys(X))
+        for _ in range(5):                              # re-mutate duplicates
+            keys = _keys(kids)
+            dup = np.zeros(population, dtype=bool)
+            batch = set()
+            for i, k in enumerate(keys):
+                dup[i] = k in seen or k in batch
+                batch.add(k)
+            if not dup.any():
+                break
+            kids[dup] = _mutate(kids[dup], upper, max(rate, 1.0 / n_genes), rng)
+            forced = rng.integers(0, n_genes, size=int(dup.sum()))
+            rows = np.flatnonzero(dup)
+            kids[rows, forced] = rng.integers(0, upper[forced])
+        fk, cvk = evaluate(kids)
+        n_eval += population
+        X = np.vstack([X, kids])
+        f, cv = np.concatenate([f, fk]), np.concatenate([cv, cvk])
+        order = _rank(f, cv)[:population]
+        X, f, cv = X[order], f[order], cv[order]
+        now = (cv[0], f[0])
+        stall = 0 if now < best else stall + 1
+        best = min(best, now)
+        progress = GAProgress(gen, n_eval, float(f[0]) if cv[0] == 0 else float("inf"),
+                              float(cv[0]))
+        history.append(progress)
+        if callback is not None:
+            callback(progress)
+        if stall >= stall_generations:
+            break
+    return GAResult(X, f, cv, gen, n_eval, tuple(history))

@@ -1,0 +1,63 @@
+"""Two objectives (mass, energy): pymoo's NSGA-II on the integer genes, vectorized evaluation.
+
+Integer genes are handled by SBX and polynomial mutation with rounding (catalogs are sorted by
+size, so neighbouring indices are similar parts); genes with a single choice are left out of
+pymoo's variable vector. Termination: `generations`, or pymoo's default multi-objective
+tolerance check over `stall_generations`.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+
+def run_nsga2(evaluate: Callable, upper, rng: np.random.Generator, *, population: int,
+              generations: int, stall_generations: int, callback=None):
+    """evaluate(X) -> (F (P, 2), G (P, k)). Returns (X, F, G) of the final population."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.callback import Callback
+    from pymoo.core.problem import Problem
+    from pymoo.operators.crossover.sbx import SBX
+    from pymoo.operators.mutation.pm import PM
+    from pymoo.operators.repair.rounding import RoundingRepair
+    from pymoo.operators.sampling.rnd import IntegerRandomSampling
+    from pymoo.optimize import minimize
+    from pymoo.termination.default import DefaultMultiObjectiveTermination
+
+    upper = np.asarray(upper, dtype=np.int64)
+    free = np.flatnonzero(upper > 1)
+
+    def full(x):
+        X = np.zeros((x.shape[0], upper.size), dtype=np.int64)
+        X[:, free] = np.clip(np.rint(x), 0, upper[free] - 1).astype(np.int64)
+        return X
+
+    probe_f, probe_g = evaluate(np.zeros((1, upper.size), dtype=np.int64))
+
+    class _Problem(Problem):
+        def __init__(self):
+            super().__init__(n_var=free.size, n_obj=probe_f.shape[1],
+                             n_ieq_constr=probe_g.shape[1], xl=np.zeros(free.size),
+                             xu=(upper[free] - 1).astype(float), vtype=int)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            out["F"], out["G"] = evaluate(full(x))
+
+    class _Progress(Callback):
+        def notify(self, algorithm):
+            if callback is not None:
+                callback(algorithm)
+
+    algorithm = NSGA2(pop_size=population, sampling=IntegerRandomSampling(),
+                      crossover=SBX(prob=0.9, eta=3.0, vtype=float, repair=RoundingRepair()),
+                      mutation=PM(prob=0.9, eta=3.0, vtype=float, repair=RoundingRepair()),
+                      eliminate_duplicates=True)
+    termination = DefaultMultiObjectiveTermination(period=stall_generations,
+                                                   n_max_gen=generations)
+    res = minimize(_Problem(), algorithm, termination, seed=int(rng.integers(2**31 - 1)),
+                   callback=_Progress(), verbose=False)
+    pop = res.pop
+    return full(pop.get("X")), pop.get("F"), pop.get("G"), res.algorithm.n_gen, \
+        res.algorithm.evaluator.n_eval

@@ -1,0 +1,156 @@
+"""Loop 3 entry point: choose motors, gears / linear drives and link tubes for one candidate.
+
+    stack = regressor_stack(chain, rho, q, qd, qdd, gravity, t)        # once per kinematics
+    result = select_drivetrain(stack, load_catalogs(), Payload(3.0), rng, SelectionSettings())
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..chain import JointType
+from .evaluate import Evaluation, PopulationEvaluator
+from .exhaustive import exhaustive_search
+from .ga import run_ga
+from .geometry import link_geometry
+from .nsga import run_nsga2
+from .settings import Objective, Payload, SelectionSettings
+from .space import DesignSpace, design_space
+
+
+@dataclass(frozen=True)
+class Design:
+    genome: tuple[int, ...]
+    motors: tuple[str, ...]
+    transmissions: tuple[str, ...]                   # gear or linear drive per joint
+    tubes: tuple[tuple[int, float, float], ...]      # (link, outer diameter m, wall m)
+    mass_kg: float
+    energy_j: float | None
+    feasible: bool
+    violation: float
+    constraints: tuple[tuple[str, float], ...]       # value / limit - 1 (<= 0 holds)
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    best: Design | None                  # lowest first objective among feasible designs
+    pareto: tuple[Design, ...]           # feasible non-dominated designs (one objective: best)
+    closest: Design                      # least violating design (== best when feasible)
+    objectives: tuple[Objective, ...]
+    n_evaluations: int
+    generations: int
+    wall_s: float
+    history: tuple = ()
+
+    @property
+    def feasible(self) -> bool:
+        return self.best is not None
+
+
+@dataclass(frozen=True, eq=False)
+class DesignProblem:
+    space: DesignSpace
+    evaluate: PopulationEvaluator
+    settings: SelectionSettings
+
+    def objective_and_violation(self, X):
+        e = self.evaluate(X)
+        return e.objectives(self.settings.objectives)[:, 0], e.cv
+
+    def describe(self, X, evaluation: Evaluation | None = None) -> list[Design]:
+        X = np.atleast_2d(np.asarray(X, dtype=np.int64))
+        e = evaluation or self.evaluate(X)
+        sp, cat = self.space, self.space.catalogs
+        out = []
+        for k, x in enumerate(X):
+            trans = [(cat.gears if t is JointType.R else cat.linear_drives)[x[2 * j + 1]].name
+                     for j, t in enumerate(sp.types)]
+            tubes = [(i + 1, cat.tubes.outer_diameters_m[x[2 * sp.n + 2 * m]],
+                      cat.tubes.wall_thicknesses_m[x[2 * sp.n + 2 * m + 1]])
+                     for m, i in enumerate(sp.tube_links)]
+            out.append(Design(tuple(int(v) for v in x),
+                              tuple(cat.motors[x[2 * j]].name for j in range(sp.n)),
+                              tuple(trans), tuple(tubes), float(e.mass_kg[k]),
+                              None if e.energy_j is None else float(e.energy_j[k]),
+                              bool(e.feasible[k]), float(e.cv[k]),
+                              tuple(zip(e.names, (float(v) for v in e.G[k])))))
+        return out
+
+
+def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | None = None,
+                   extra_delta=None) -> DesignProblem:
+    """The design space and population evaluator of one candidate."""
+    settings = settings or SelectionSettings()
+    payload = _payload(payload)
+    geometry = link_geometry(stack.chain, stack.rho)
+    space = design_space(stack.chain, geometry, catalogs, payload, settings.material,
+                         extra_delta)
+    return DesignProblem(space, PopulationEvaluator(stack, space, settings), settings)
+
+
+def _payload(payload) -> Payload:
+    if payload is None:
+        return Payload()
+    if isinstance(payload, Payload):
+        return payload
+    return Payload(float(payload))
+
+
+def _nondominated(F: np.ndarray) -> np.ndarray:
+    keep = np.ones(len(F), dtype=bool)
+    for i in range(len(F)):
+        dominated = np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1)
+        keep[i] = not dominated.any()
+    return keep
+
+
+def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
+                      settings: SelectionSettings | None = None, *, callback=None,
+                      extra_delta=None) -> DesignResult:
+    """Run the loop-3 GA for one kinematic candidate (see the module docstring)."""
+    settings = settings or SelectionSettings()
+    start = time.perf_counter()
+    problem = design_problem(stack, catalogs, payload, settings, extra_delta)
+    check = problem if settings.dtype == "float64" else \
+        design_problem(stack, catalogs, payload, replace(settings, dtype="float64"), extra_delta)
+    upper = problem.space.upper
+    if len(settings.objectives) == 1:
+        res = run_ga(problem.objective_and_violation, upper, rng,
+                     population=settings.population, generations=settings.generations,
+                     stall_generations=settings.stall_generations,
+                     crossover_rate=settings.crossover_rate,
+                     mutation_rate=settings.mutation_rate, callback=callback)
+        X, gens, n_eval, history = res.X, res.generations, res.n_evaluations, res.history
+    else:
+        def evaluate(X):
+            e = problem.evaluate(X)
+            return e.objectives(settings.objectives), e.G
+        X, _, _, gens, n_eval = run_nsga2(evaluate, upper, rng, population=settings.population,
+                                          generations=settings.generations,
+                                          stall_generations=settings.stall_generations,
+                                          callback=callback)
+        history = ()
+    X = np.unique(X, axis=0)
+    e = check.evaluate(X)                       # report in float64
+    F = e.objectives(settings.objectives)
+    designs = check.describe(X, e)
+    ok = e.feasible
+    if ok.any():
+        idx = np.flatnonzero(ok)
+        front = idx[_nondominated(F[idx])]
+        front = front[np.argsort(F[front, 0])]
+        pareto = tuple(designs[i] for i in front)
+        best = pareto[0]
+    else:
+        pareto, best = (), None
+    closest = best or designs[int(np.argmin(e.cv))]
+    return DesignResult(best, pareto, closest, settings.objectives, int(n_eval), int(gens),
+                        time.perf_counter() - start, history)
+
+
+def exhaustive_optimum(problem: DesignProblem, chunk: int = 2000):
+    """(best first objective, genome, feasible count, total) by enumerating every design."""
+    return exhaustive_search(problem.objective_and_violation, problem.space.upper, chunk)

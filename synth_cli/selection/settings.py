@@ -1,0 +1,89 @@
+"""Configuration of loop 3: objectives, material, safety factor, GA and evaluation settings."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..symbolic.inertia import barycentric_to_delta
+
+
+class Objective(enum.Enum):
+    MASS = "mass"        # total mass of drives and link tubes, kg
+    ENERGY = "energy"    # mechanical energy drawn by the motors, J (power-flow direction)
+
+
+def parse_objectives(text: str) -> tuple[Objective, ...]:
+    """'mass', 'energy' or 'mass,energy' -> objectives (a Pareto front for two)."""
+    out = []
+    for part in str(text).split(","):
+        try:
+            out.append(Objective(part.strip()))
+        except ValueError:
+            raise ConfigError(f"objective {part.strip()!r}: choose from "
+                              f"{', '.join(o.value for o in Objective)}") from None
+    if len(set(out)) != len(out):
+        raise ConfigError(f"objectives {text!r}: repeated objective")
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class Payload:
+    """A rigid payload on the last link: mass, centre of mass and inertia about it, both in the
+    end-effector frame."""
+
+    mass_kg: float = 0.0
+    com_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    inertia_kgm2: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # XX XY XZ YY YZ ZZ
+
+    def __post_init__(self):
+        if not (np.isfinite(self.mass_kg) and self.mass_kg >= 0):
+            raise ConfigError(f"payload mass must be a non-negative number, got {self.mass_kg!r}")
+        if len(self.com_m) != 3 or len(self.inertia_kgm2) != 6:
+            raise ConfigError("payload: com_m needs 3 entries and inertia_kgm2 6 "
+                              "(XX, XY, XZ, YY, YZ, ZZ)")
+
+    def delta_in_frame(self, rot: np.ndarray, pos: np.ndarray) -> np.ndarray:
+        """delta (10) of the payload in a frame where the end-effector frame is (rot, pos)."""
+        xx, xy, xz, yy, yz, zz = self.inertia_kgm2
+        ic = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], dtype=float)
+        com = pos + rot @ np.asarray(self.com_m, dtype=float)
+        return barycentric_to_delta(self.mass_kg, com, rot @ ic @ rot.T)
+
+
+@dataclass(frozen=True)
+class SelectionSettings:
+    """Loop 3 settings. The GA is (mu + lambda) with feasibility-first ranking and re-mutation of
+    duplicates for one objective, pymoo's NSGA-II for two."""
+
+    objectives: tuple[Objective, ...] = (Objective.MASS,)
+    material: str = "Al 6061-T6"
+    safety_factor: float = 2.0
+    stress: bool = True
+    population: int = 100
+    generations: int = 100
+    stall_generations: int = 25
+    crossover_rate: float = 0.9
+    mutation_rate: float | None = None   # per gene; default 1 / number of genes
+    chunk: int = 250                     # designs per evaluation block (cache-friendly)
+    dtype: str = "float64"               # "float32" halves memory traffic (about 1e-7 relative)
+    threads: int = 1                     # Python threads splitting a population (BLAS at 1)
+
+    def __post_init__(self):
+        if isinstance(self.objectives, str):
+            object.__setattr__(self, "objectives", parse_objectives(self.objectives))
+        checks = [(self.safety_factor > 0, "safety_factor must be positive"),
+                  (self.population >= 4, "population must be at least 4"),
+                  (self.generations >= 1, "generations must be at least 1"),
+                  (self.stall_generations >= 1, "stall_generations must be at least 1"),
+                  (0 <= self.crossover_rate <= 1, "crossover_rate must be in [0, 1]"),
+                  (self.chunk >= 1, "chunk must be at least 1"),
+                  (self.dtype in ("float64", "float32"), "dtype must be float64 or float32"),
+                  (self.threads >= 1, "threads must be at least 1"),
+                  (1 <= len(self.objectives) <= 2, "one or two objectives")]
+        for ok, msg in checks:
+            if not ok:
+                raise ConfigError(f"selection settings: {msg}")

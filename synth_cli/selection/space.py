@@ -1,0 +1,199 @@
+"""The design encoding of loop 3 and the inertial parameters of a design.
+
+Genes, in this order: per joint a motor index and a transmission index (a gear for a revolute
+joint, a linear drive for a prismatic one); per link with a tube (length > 1 mm) an outer-
+diameter index and a wall-thickness index. Catalog entries are sorted by size, so neighbouring
+indices are similar parts.
+
+delta is affine in a few design quantities c: the drive mass m_j of joints j >= 2 (motor plus
+transmission, a point mass at O_j on link j-1; the drive of joint 1 sits on the base), and per
+tube its mass m and s = m (R^2 + r^2). delta = delta_0 + A c, where delta_0 is the payload (on
+the last link) plus any fixed extra delta. Rotor and gear-input inertia act at joint j as
+ratio^2 (J_motor + J_input) qdd_j and are kept apart from delta.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..catalog import Catalogs
+from ..chain import JointType
+from ..errors import ConfigError
+from .geometry import LinkGeometry, point_mass_column, tube_columns, tube_frame
+from .settings import Payload
+
+MIN_TUBE_M = 1e-3
+
+
+@dataclass(frozen=True, eq=False)
+class DesignSpace:
+    """Gene layout, per-gene upper bounds, component tables and the affine delta model."""
+
+    n: int
+    types: tuple[JointType, ...]
+    catalogs: Catalogs
+    tube_links: tuple[int, ...]          # 0-based links that carry a tube
+    upper: np.ndarray                    # number of choices per gene
+    A: np.ndarray                        # 10 n x n_c
+    delta0: np.ndarray                   # 10 n
+    tube_rot: tuple[np.ndarray, ...]     # per tube: rows (axis, e1, e2) in the link frame
+    geometry: LinkGeometry
+    density_kg_m3: float
+    yield_pa: float
+
+    @property
+    def n_genes(self) -> int:
+        return self.upper.size
+
+    @property
+    def n_c(self) -> int:
+        return self.A.shape[1]
+
+    def gene_names(self) -> list[str]:
+        names = []
+        for j in range(self.n):
+            names += [f"motor{j + 1}", ("gear" if self.types[j] is JointType.R
+                                        else "linear_drive") + str(j + 1)]
+        for i in self.tube_links:
+            names += [f"tube_od{i + 1}", f"tube_wall{i + 1}"]
+        return names
+
+    # -- component properties for a population X (P x n_genes) -----------------------------
+    def drive_properties(self, X) -> dict[str, np.ndarray]:
+        """Per joint and design (n x P): ratio, efficiency, reflected inertia, masses, limits."""
+        X = np.asarray(X)
+        cat = self.catalogs
+        mot = X[:, 0:2 * self.n:2].T
+        tr = X[:, 1:2 * self.n:2].T
+        m = _motor_table(cat)
+        g, lin = _gear_table(cat), _linear_table(cat)
+        out = {k: np.empty(mot.shape) for k in
+               ("ratio", "eta", "j_in", "mass", "t_peak", "t_rated", "w_max", "in_w_max",
+                "out_peak", "out_rated", "out_v_max")}
+        for j in range(self.n):
+            tab = g if self.types[j] is JointType.R else lin
+            k, t = mot[j], tr[j]
+            out["ratio"][j] = tab["ratio"][t]
+            out["eta"][j] = tab["eta"][t]
+            out["j_in"][j] = m["j"][k] + tab["j_in"][t]
+            out["mass"][j] = m["mass"][k] + tab["mass"][t]
+            out["t_peak"][j], out["t_rated"][j], out["w_max"][j] = (m["t_peak"][k],
+                                                                    m["t_rated"][k], m["w"][k])
+            out["in_w_max"][j] = tab["in_w"][t]
+            out["out_peak"][j], out["out_rated"][j] = tab["peak"][t], tab["rated"][t]
+        out["j_reflected"] = out["ratio"] ** 2 * out["j_in"]
+        return out
+
+    def tube_properties(self, X) -> dict[str, np.ndarray]:
+        """Per tube and design (n_tubes x P): radii, mass, area, section moduli."""
+        X = np.asarray(X)
+        off = 2 * self.n
+        ods = np.asarray(self.catalogs.tubes.outer_diameters_m)
+        walls = np.asarray(self.catalogs.tubes.wall_thicknesses_m)
+        big_r = ods[X[:, off::2].T] / 2 if self.tube_links else np.zeros((0, X.shape[0]))
+        wall = walls[X[:, off + 1::2].T] if self.tube_links else np.zeros((0, X.shape[0]))
+        small_r = big_r - wall
+        area = np.pi * (big_r**2 - small_r**2)
+        lengths = np.array([self.geometry.tube_length(i) for i in self.tube_links])
+        mass = self.density_kg_m3 * area * lengths[:, None] if self.tube_links else area
+        w_bend = np.pi * (big_r**4 - small_r**4) / (4 * np.where(big_r > 0, big_r, 1))
+        return {"R": big_r, "r": small_r, "area": area, "mass": mass, "w_bend": w_bend,
+                "w_torsion": 2 * w_bend}
+
+    def quantities(self, X, drives=None, tubes=None) -> np.ndarray:
+        """c (n_c x P): drive masses of joints 2..n, then per tube (m, m (R^2 + r^2))."""
+        drives = drives or self.drive_properties(X)
+        tubes = tubes or self.tube_properties(X)
+        s = tubes["mass"] * (tubes["R"] ** 2 + tubes["r"] ** 2)
+        parts = [drives["mass"][1:]]
+        if self.tube_links:
+            parts.append(np.stack([tubes["mass"], s], axis=1).reshape(-1, tubes["mass"].shape[1]))
+        return np.concatenate(parts, axis=0)
+
+    def delta(self, X) -> np.ndarray:
+        """delta (10 n x P) of each design (drives, tubes, payload, extra)."""
+        return self.delta0[:, None] + self.A @ self.quantities(X)
+
+    def total_mass(self, X, drives=None, tubes=None) -> np.ndarray:
+        drives = drives or self.drive_properties(X)
+        tubes = tubes or self.tube_properties(X)
+        return drives["mass"].sum(axis=0) + tubes["mass"].sum(axis=0)
+
+
+def _motor_table(cat: Catalogs) -> dict[str, np.ndarray]:
+    ms = cat.motors
+    return {"j": np.array([m.rotor_inertia_kgm2 for m in ms]),
+            "mass": np.array([m.mass_kg for m in ms]),
+            "t_peak": np.array([m.peak_torque_nm for m in ms]),
+            "t_rated": np.array([m.rated_torque_nm for m in ms]),
+            "w": np.array([m.max_speed_rad_s for m in ms])}
+
+
+def _gear_table(cat: Catalogs) -> dict[str, np.ndarray]:
+    gs = cat.gears
+    return {"ratio": np.array([g.ratio for g in gs]), "eta": np.array([g.efficiency for g in gs]),
+            "j_in": np.array([g.input_inertia_kgm2 for g in gs]),
+            "mass": np.array([g.mass_kg for g in gs]),
+            "in_w": np.array([g.max_input_speed_rad_s for g in gs]),
+            "peak": np.array([g.repeated_peak_torque_nm for g in gs]),
+            "rated": np.array([g.rated_torque_nm for g in gs])}
+
+
+def _linear_table(cat: Catalogs) -> dict[str, np.ndarray]:
+    ds = cat.linear_drives
+    return {"ratio": np.array([d.ratio for d in ds]), "eta": np.array([d.efficiency for d in ds]),
+            "j_in": np.array([d.inertia_kgm2 for d in ds]),
+            "mass": np.array([d.mass_kg for d in ds]),
+            # the linear speed limit, expressed as the screw (input) speed
+            "in_w": np.array([d.max_speed_m_s * d.ratio for d in ds]),
+            "peak": np.array([d.peak_force_n for d in ds]),
+            "rated": np.array([d.rated_force_n for d in ds])}
+
+
+def design_space(chain, geometry: LinkGeometry, catalogs: Catalogs, payload: Payload,
+                 material: str, extra_delta=None) -> DesignSpace:
+    n = chain.n
+    types = tuple(j.type for j in chain.joints)
+    if any(t is JointType.R for t in types) and not catalogs.gears:
+        raise ConfigError("catalog: a revolute joint needs at least one gear")
+    if any(t is JointType.P for t in types) and not catalogs.linear_drives:
+        raise ConfigError("catalog: a prismatic joint needs at least one linear drive")
+    try:
+        mat = catalogs.tubes.material(material)
+    except KeyError:
+        raise ConfigError(f"material {material!r} is not in the tube catalog "
+                          f"({', '.join(m.name for m in catalogs.tubes.materials)})") from None
+    upper = []
+    for t in types:
+        upper += [len(catalogs.motors),
+                  len(catalogs.gears) if t is JointType.R else len(catalogs.linear_drives)]
+    tube_links = tuple(i for i in range(n) if geometry.tube_length(i) > MIN_TUBE_M)
+    for _ in tube_links:
+        upper += [len(catalogs.tubes.outer_diameters_m), len(catalogs.tubes.wall_thicknesses_m)]
+    cols = []
+    for j in range(1, n):                           # drive of joint j+1 (1-based) on link j
+        col = np.zeros(10 * n)
+        col[10 * (j - 1):10 * j] = point_mass_column(geometry.joint_pos[j])
+        cols.append(col)
+    rots = []
+    for i in tube_links:
+        a, b = tube_columns(geometry.tube_end[i])
+        for v in (a, b):
+            col = np.zeros(10 * n)
+            col[10 * i:10 * i + 10] = v
+            cols.append(col)
+        rots.append(tube_frame(geometry.tube_end[i]))
+    delta0 = np.zeros(10 * n)
+    delta0[10 * (n - 1):] = payload.delta_in_frame(geometry.ee_rot, geometry.ee_pos)
+    if extra_delta is not None:
+        extra = np.asarray(extra_delta, dtype=float).reshape(-1)
+        if extra.size != 10 * n:
+            raise ConfigError(f"extra delta needs {10 * n} entries, got {extra.size}")
+        delta0 = delta0 + extra
+    return DesignSpace(n=n, types=types, catalogs=catalogs, tube_links=tube_links,
+                       upper=np.array(upper, dtype=np.int64),
+                       A=np.array(cols).T.reshape(10 * n, -1), delta0=delta0,
+                       tube_rot=tuple(rots), geometry=geometry,
+                       density_kg_m3=mat.density_kg_m3, yield_pa=mat.yield_strength_pa)

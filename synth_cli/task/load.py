@@ -171,9 +171,6 @@ def parse_task(raw, path: Path) -> Task:
     kw["catalogs"] = r.section(raw, "catalogs", Catalogs, {
         k: (lambda v, key: r.existing_file(v, key, folder))
         for k in ("motors", "gears", "linear_drives", "tubes")})
-    a_lo = kw["link_lengths"].a_m[0]
-    if a_lo < 0:
-        r.fail("link_lengths.a_m", f"lower bound {a_lo:g} must be >= 0 (a is a distance)")
     return Task(name=raw["name"].strip(), dof=dof, trajectory=trajectory, source=path.resolve(),
                 **kw)
 

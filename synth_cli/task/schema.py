@@ -73,9 +73,10 @@ class BaseRegion:
 
 @dataclass(frozen=True)
 class LinkLengths:
-    """Bounds of the free length parameters by MDH kind: `a` (and `b`) and `d`."""
+    """Bounds of the free length parameters by MDH kind: `a`, and `d` (also used for `b`).
+    Negative values are allowed (a negative a is a link pointing the other way)."""
 
-    a_m: Range = (0.05, 1.0)
+    a_m: Range = (-1.0, 1.0)
     d_m: Range = (-1.0, 1.0)
 
 
@@ -111,7 +112,7 @@ class SolverSettings:
     max_iter: int = 150
     tol: float = 1e-6
     constr_viol_tol: float = 1e-8
-    hessian: Hessian = Hessian.EXACT
+    hessian: Hessian = Hessian.LIMITED_MEMORY
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,167 @@
+"""Batched numeric kinematics, Newton inverse kinematics, and the check along all samples.
+
+All evaluations go through `kin.map(P)` (one CasADi call for P configurations); the Newton
+steps are batched numpy solves of the square task Jacobian (translational rows / L).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..dof import TaskDoF
+from .result import TrajectoryCheck
+
+POSE_TOLERANCE = 1e-8  # m and rad, along the whole trajectory
+MAX_STEP = 0.3  # largest Newton step per joint (rad or m)
+
+
+class BatchKinematics:
+    """p (P, 3), R (P, 3, 3), J (P, 6, n) and Jd qd (P, 6) of a Loop2Problem for P configs."""
+
+    def __init__(self, problem):
+        self.problem = problem
+        self.n = problem.n
+        self._maps: dict[tuple[str, int], object] = {}
+
+    def _map(self, name: str, count: int):
+        key = (name, count)
+        if key not in self._maps:
+            f = self.problem.kin if name == "kin" else self.problem.jdq
+            self._maps[key] = f.map(count)
+        return self._maps[key]
+
+    @staticmethod
+    def _rho(rho: np.ndarray, count: int) -> np.ndarray:
+        rho = np.asarray(rho, dtype=float)
+        return np.tile(rho[:, None], (1, count)) if rho.ndim == 1 else rho.T
+
+    def pose_jacobian(self, q: np.ndarray, rho: np.ndarray):
+        count = q.shape[0]
+        p, r9, jac = self._map("kin", count)(q.T, self._rho(rho, count))
+        rot = np.asarray(r9).T.reshape(count, 3, 3).transpose(0, 2, 1)
+        jac = np.asarray(jac).reshape(6, count, self.n).transpose(1, 0, 2)
+        return np.asarray(p).T, rot, jac
+
+    def jdot_qd(self, q: np.ndarray, qd: np.ndarray, rho: np.ndarray) -> np.ndarray:
+        count = q.shape[0]
+        return np.asarray(self._map("jdq", count)(q.T, qd.T, self._rho(rho, count))).T
+
+
+def task_error(problem, p, rot, p_des, rot_des) -> np.ndarray:
+    """(P, n): desired minus actual in the task rows, translational rows / L, rotation as a
+    world-frame rotation vector (3T3R) or yaw angle (2T1R, 3T1R)."""
+    nt = problem.n_trans
+    e_p = (p_des - p)[:, :nt] / problem.length_m
+    if problem.dof is TaskDoF.GENERAL:
+        r_err = rot_des @ rot.transpose(0, 2, 1)
+        w = np.stack([r_err[:, 2, 1] - r_err[:, 1, 2], r_err[:, 0, 2] - r_err[:, 2, 0],
+                      r_err[:, 1, 0] - r_err[:, 0, 1]], axis=1) / 2
+        s = np.linalg.norm(w, axis=1)
+        c = (np.trace(r_err, axis1=1, axis2=2) - 1) / 2
+        angle = np.arctan2(s, c)
+        factor = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 1.0)
+        e_r = w * factor[:, None]
+    else:
+        x, xd = rot[:, :, 0], rot_des[:, :, 0]
+        e_r = np.arctan2(x[:, 0] * xd[:, 1] - x[:, 1] * xd[:, 0],
+                         np.einsum("ij,ij->i", x, xd))[:, None]
+    return np.hstack([e_p, e_r])
+
+
+def pose_errors(problem, p, rot, p_des, rot_des) -> tuple[np.ndarray, np.ndarray]:
+    """Per sample: position error (m, task rows) and orientation error angle (rad)."""
+    e = task_error(problem, p, rot, p_des, rot_des)
+    nt = problem.n_trans
+    return (np.linalg.norm(e[:, :nt], axis=1) * problem.length_m,
+            np.linalg.norm(e[:, nt:], axis=1))
+
+
+def task_jacobian(problem, jac: np.ndarray) -> np.ndarray:
+    return jac[:, problem.rows, :] * problem.row_scale[None, :, None]
+
+
+def newton(problem, kin: BatchKinematics, q0, rho, p_des, rot_des, iterations: int,
+           tol: float = 1e-14):
+    """Damped Newton steps for all configurations at once -> (q, max |scaled error|)."""
+    q = np.array(q0, dtype=float)
+    eye = np.eye(problem.n)
+    err = np.full(len(q), np.inf)
+    for _ in range(iterations):
+        p, rot, jac = kin.pose_jacobian(q, rho)
+        e = task_error(problem, p, rot, p_des, rot_des)
+        err = np.abs(e).max(axis=1)
+        active = err > tol
+        if not active.any():
+            break
+        js = task_jacobian(problem, jac)
+        jjt = js @ js.transpose(0, 2, 1) + 1e-12 * eye
+        dq = np.einsum("kji,kj->ki", js, np.linalg.solve(jjt, e[:, :, None])[:, :, 0])
+        big = np.abs(dq).max(axis=1, keepdims=True)
+        dq *= np.minimum(1.0, MAX_STEP / np.maximum(big, 1e-300))
+        q[active] += dq[active]
+    p, rot, _ = kin.pose_jacobian(q, rho)
+    err = np.abs(task_error(problem, p, rot, p_des, rot_des)).max(axis=1)
+    return q, err
+
+
+def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate):
+    """qd = J^-1 xd, qdd = J^-1 (xdd - Jd qd) in the task rows; also the scaled Jacobians."""
+    _, _, jac = kin.pose_jacobian(q, rho)
+    js = task_jacobian(problem, jac)
+    scale = problem.row_scale
+    qd = np.linalg.solve(js, (twist[:, problem.rows] * scale)[:, :, None])[:, :, 0]
+    jdqd = kin.jdot_qd(q, qd, rho)[:, problem.rows] * scale
+    qdd = np.linalg.solve(js, (twist_rate[:, problem.rows] * scale - jdqd)[:, :, None])[:, :, 0]
+    return qd, qdd, js
+
+
+def trajectory_ik(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
+    """q, qd, qdd on all samples, from second-order predictions at the nearest keypoint;
+    samples that do not converge are redone by continuation from the previous sample."""
+    traj, kp = problem.traj, problem.kp
+    nearest = np.abs(traj.t_s[:, None] - kp.t_s[None, :]).argmin(axis=1)
+    dt = (traj.t_s - kp.t_s[nearest])[:, None]
+    q0 = kq[nearest] + kqd[nearest] * dt + 0.5 * kqdd[nearest] * dt**2
+    q, err = newton(problem, kin, q0, rho, traj.position_m, traj.rotation, 12)
+    for i in np.nonzero(err > 1e-12)[0]:
+        if i == 0:
+            continue
+        qi, ei = newton(problem, kin, q[i - 1:i], rho, traj.position_m[i:i + 1],
+                        traj.rotation[i:i + 1], 30)
+        if ei[0] < err[i]:
+            q[i], err[i] = qi[0], ei[0]
+    qd, qdd, js = rates(problem, kin, q, rho, traj.twist, traj.twist_rate)
+    return q, qd, qdd, js
+
+
+def check_trajectory(problem, kin: BatchKinematics, rho, q, qd, js, sign: int,
+                     shift=None) -> TrajectoryCheck:
+    """q in the candidate's chain, i.e. the problem's joint coordinates minus `shift`."""
+    traj = problem.traj
+    shift = np.zeros(problem.n) if shift is None else shift
+    p, rot, _ = kin.pose_jacobian(q + shift, rho)
+    e_pos, e_rot = pose_errors(problem, p, rot, traj.position_m, traj.rotation)
+    sv = np.linalg.svd(js, compute_uv=False)
+    cond = sv[:, 0] / np.maximum(sv[:, -1], 1e-300)
+    margin = np.minimum(q - problem.q_lo, problem.q_hi - q).min()
+    signs = np.sign(np.linalg.det(js))
+    dt = np.diff(traj.t_s)[:, None]
+    qdd_max = np.abs(np.gradient(qd, traj.t_s, axis=0)).max(axis=0)
+    jump = (np.abs(np.diff(q, axis=0)) - 2.0 * np.maximum(np.abs(qd[1:]), np.abs(qd[:-1])) * dt
+            - qdd_max * dt**2)
+    reason = ""
+    if not np.all(np.isfinite(q)) or max(e_pos.max(), e_rot.max()) > POSE_TOLERANCE:
+        worst = int(np.argmax(np.maximum(e_pos, e_rot)))
+        reason = (f"inverse kinematics fails at t = {traj.t_s[worst]:.3f} s (pose error "
+                  f"{max(e_pos[worst], e_rot[worst]):.2e})")
+    elif margin < -1e-12:
+        reason = f"joint limit exceeded by {-margin:.3g} between keypoints"
+    elif np.any(signs != sign):
+        reason = "the trajectory crosses a singularity (det J changes sign)"
+    elif cond.max() > problem.task.conditioning.max_condition:
+        reason = (f"condition number {cond.max():.1f} above "
+                  f"{problem.task.conditioning.max_condition:g} between keypoints")
+    elif jump.max() > 1e-6:
+        reason = "the joint trajectory jumps between inverse-kinematics branches"
+    return TrajectoryCheck(float(e_pos.max()), float(e_rot.max()), float(cond.max()),
+                           float(margin), not reason, reason)

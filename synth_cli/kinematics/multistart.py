@@ -1,0 +1,122 @@
+"""Loop 2 for one structure: screened starts, IPOPT from each, distinct optima, full IK."""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import logging
+import time
+
+import numpy as np
+
+from ..structures import Structure
+from ..task.schema import Task
+from ..task.trajectory import Trajectory, build_trajectory, rot_rpy
+from .ik import BatchKinematics, check_trajectory, trajectory_ik
+from .nlp import Loop2Problem
+from .nominal import NominalLinks
+from .result import (Candidate, KinematicResult, Objectives, ResultStatus, SolverStatus,
+                     StartRecord)
+from .starts import generate_starts
+
+log = logging.getLogger(__name__)
+DISTINCT = 1e-4  # optima whose four objective values agree to this (relative) are copies
+
+
+def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
+               trajectory: Trajectory | None = None,
+               links: NominalLinks = NominalLinks()) -> KinematicResult:
+    """Kinematic dimensional synthesis of one structure; never raises for an infeasible
+    structure (the result says why)."""
+    t0 = time.perf_counter()
+    traj = trajectory if trajectory is not None else build_trajectory(task)
+    problem = Loop2Problem(structure, task, traj, links)
+    solver, terms, lbg, ubg = problem.nlp
+    build_s = time.perf_counter() - t0
+    kin = BatchKinematics(problem)
+    starts, drawn = generate_starts(problem, kin, rng, task.solver.starts)
+
+    def result(status, reason, candidates=(), records=()):
+        return KinematicResult(structure.name, status, reason, tuple(candidates),
+                               tuple(records), build_s, time.perf_counter() - t0)
+
+    if not starts:
+        return result(ResultStatus.INFEASIBLE, f"no start among {drawn} random designs reaches "
+                      f"the first keypoint (trajectory out of reach?)")
+    lbx, ubx = problem.x_bounds()
+    runs: list[tuple[StartRecord, np.ndarray]] = []
+    for st in starts:
+        x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd), lbx, ubx)
+        t_solve = time.perf_counter()
+        sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=st.sign)
+        t_solve = time.perf_counter() - t_solve
+        stats = solver.stats()
+        record = StartRecord(SolverStatus.from_ipopt(stats["return_status"]),
+                             int(stats["iter_count"]), t_solve,
+                             float(sol["f"]), st.sign, st.screened)
+        runs.append((record, np.asarray(sol["x"]).ravel()))
+    records = [r for r, _ in runs]
+    converged = sorted((run for run in runs if run[0].status.converged),
+                       key=lambda run: run[0].objective)
+    if not converged:
+        counts = collections.Counter(r.status.value for r in records)
+        why = ", ".join(f"{k} x{v}" for k, v in counts.items())
+        screened = "" if starts[0].screened else (
+            f"; no start among {drawn} random designs reached every keypoint inside the "
+            f"limits")
+        return result(ResultStatus.INFEASIBLE, f"IPOPT found no feasible design from "
+                      f"{len(starts)} starts ({why}){screened}", records=records)
+    # symmetric copies (mirror images, base yaw + 2 pi) share all objective values
+    distinct: list[tuple[StartRecord, np.ndarray]] = []
+    seen: list[np.ndarray] = []
+    for rec, x in converged:
+        values = np.array([float(v) for v in terms(x)[:4]])
+        if not any(np.all(np.abs(values - v) <= DISTINCT * (1 + np.abs(v))) for v in seen):
+            distinct.append((rec, x))
+            seen.append(values)
+    candidates, rejected = [], []
+    for rec, x in distinct:
+        cand = _candidate(problem, kin, terms, rec, x)
+        if cand.check.ok:
+            candidates.append(cand)
+        else:
+            rejected.append(cand.check.reason)
+        if len(candidates) == task.solver.candidates:
+            break
+    if not candidates:
+        return result(ResultStatus.INFEASIBLE, f"all {len(distinct)} optima fail along the "
+                      f"full trajectory: {rejected[0]}", records=records)
+    return result(ResultStatus.FEASIBLE, "", candidates, records)
+
+
+def _candidate(problem: Loop2Problem, kin: BatchKinematics, terms, rec: StartRecord,
+               x: np.ndarray) -> Candidate:
+    rho, centre, kq, kqd, kqdd = problem.unpack(x)
+    rho = np.clip(rho, problem.rho_lo, problem.rho_hi)  # IPOPT relaxes bounds by ~1e-8
+    x = problem.pack(rho, centre, kq, kqd, kqdd)
+    q, qd, qdd, js = trajectory_ik(problem, kin, rho, kq, kqd, kqdd)
+    # move each joint's zero so that its window is the task's [lo, hi]
+    shift = centre - (problem.q_lo + problem.q_hi) / 2
+    joints = tuple(dataclasses.replace(j, offset=j.offset + s) if isinstance(j.offset, float)
+                   else j for j, s in zip(problem.chain.joints, shift))
+    shift = np.where([isinstance(j.offset, float) for j in problem.chain.joints], shift, 0.0)
+    q = q - shift
+    check = check_trajectory(problem, kin, rho, q, qd, js, rec.det_sign, shift)
+    effort, size, velocity, cond, total = (float(v) for v in terms(x))
+    names = problem.chain.params
+    rho_named = tuple(zip(names, (float(v) for v in rho)))
+    values = dict(rho_named)
+    base_pl = problem.chain.base
+    base = tuple((key, float(values[v]) if isinstance(v, str) else float(v))
+                 for key, v in (("x", base_pl.x), ("y", base_pl.y), ("z", base_pl.z),
+                                ("yaw", base_pl.yaw)))
+    b = dict(base)
+    transform = np.eye(4)
+    transform[:3, :3] = rot_rpy(0.0, 0.0, b["yaw"])
+    transform[:3, 3] = (b["x"], b["y"], b["z"])
+    chain = dataclasses.replace(problem.chain, joints=joints, nominal=rho_named)
+    return Candidate(chain=chain,
+                     rho=rho_named, base=base, base_transform=transform, t_s=problem.traj.t_s,
+                     q=q, qd=qd, qdd=qdd,
+                     objectives=Objectives(effort, size, velocity, cond, total), start=rec,
+                     check=check)

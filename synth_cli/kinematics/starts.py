@@ -1,0 +1,130 @@
+"""Seeded starts for loop 2, screened before IPOPT sees them.
+
+A start is a random rho (uniform in its bounds) and a random q at the first keypoint, carried
+along the keypoints by Newton continuation (second-order prediction from the previous one),
+with qd, qdd from the Jacobian. Batched over many samples at once. A start is screened when it
+reaches every keypoint inside the joint limits, keeps one sign of det J and the conditioning
+bound, fits each joint's travel range, and satisfies the step bound between keypoints.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .ik import BatchKinematics, newton, rates
+from .nlp import BRANCH_STEP, Loop2Problem
+
+ROUNDS = 3
+FALLBACK_STARTS = 2  # unscreened starts tried when no start passes the screening
+
+
+@dataclass(frozen=True, eq=False)
+class Start:
+    rho: np.ndarray
+    centre: np.ndarray  # (n,) joint window centres
+    q: np.ndarray  # (M, n)
+    qd: np.ndarray
+    qdd: np.ndarray
+    sign: int
+    screened: bool
+    violation: float
+
+
+def _sample(problem: Loop2Problem, rng: np.random.Generator, count: int):
+    lo, hi = problem.rho_lo.copy(), problem.rho_hi.copy()
+    if "base_yaw" in problem.chain.params:
+        k = problem.chain.params.index("base_yaw")
+        lo[k], hi[k] = -math.pi, math.pi
+    rho = lo + (hi - lo) * rng.random((count, len(lo)))
+    q = problem.q_lo + (problem.q_hi - problem.q_lo) * rng.random((count, problem.n))
+    return rho, q
+
+
+def _wrap(problem: Loop2Problem, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Shift revolute joints by multiples of 2 pi (the same for all keypoints of a start) to
+    a mid-range in [-pi, pi]; -> q and the window centres (mid-range of each joint)."""
+    mid = (q.max(axis=1) + q.min(axis=1)) / 2  # (P, n)
+    shift = np.round(mid / (2 * math.pi)) * 2 * math.pi
+    shift[:, ~problem.revolute] = 0.0
+    return q - shift[:, None, :], mid - shift
+
+
+def _batch(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator, count: int):
+    kp, m, n = problem.kp, problem.m, problem.n
+    rho, q = _sample(problem, rng, count)
+    qs, qds, qdds, errs, dets, mus = [], [], [], [], [], []
+    qd = qdd = None
+    for k in range(m):
+        pd = np.tile(kp.position_m[k], (count, 1))
+        rd = np.tile(kp.rotation[k], (count, 1, 1))
+        if k:
+            dt = kp.t_s[k] - kp.t_s[k - 1]
+            q = q + qd * dt + 0.5 * qdd * dt**2
+        q, err = newton(problem, kin, q, rho, pd, rd, 40 if k == 0 else 8, tol=1e-12)
+        with np.errstate(all="ignore"):
+            try:
+                qd, qdd, js = rates(problem, kin, q, rho, np.tile(kp.twist[k], (count, 1)),
+                                    np.tile(kp.twist_rate[k], (count, 1)))
+            except np.linalg.LinAlgError:  # a singular Jacobian somewhere in the batch
+                qd = qdd = np.zeros((count, n))
+                js = np.zeros((count, n, n))
+            det = np.linalg.det(js)
+            mu = np.abs(det) / np.maximum((js**2).sum(axis=(1, 2)) / n, 1e-300) ** (n / 2)
+        bad = ~np.isfinite(qd).all(axis=1) | ~np.isfinite(qdd).all(axis=1)
+        qd, qdd = np.where(bad[:, None], 0.0, qd), np.where(bad[:, None], 0.0, qdd)
+        err = np.where(bad, np.inf, err)
+        qs.append(q)
+        qds.append(qd)
+        qdds.append(qdd)
+        errs.append(err)
+        dets.append(det)
+        mus.append(mu)
+    q_all, centre = _wrap(problem, np.stack(qs, axis=1))
+    qd_all, qdd_all = np.stack(qds, axis=1), np.stack(qdds, axis=1)
+    err, det, mu = np.stack(errs, 1), np.stack(dets, 1), np.stack(mus, 1)
+    return rho, centre, q_all, qd_all, qdd_all, err, det, mu
+
+
+def _violation(problem: Loop2Problem, q, qd, qdd, err, det, mu):
+    """Per start: total violation of the screening conditions (0 = screened)."""
+    span = (q.max(axis=1) - q.min(axis=1)) / 2
+    lim = np.maximum(span - problem.half_range, 0)
+    sign = np.sign(det[:, :1])
+    cond = np.maximum(problem.mu_min - np.where(np.sign(det) == sign, mu, -mu), 0)
+    dt = np.diff(problem.kp.t_s)[None, :, None]
+    step = (q[:, 1:] - q[:, :-1] - dt / 2 * (qd[:, 1:] + qd[:, :-1])
+            - dt**2 / 12 * (qdd[:, :-1] - qdd[:, 1:]))
+    step_v = np.maximum(np.abs(step) - BRANCH_STEP, 0)
+    ik = np.where(err > 1e-8, np.minimum(err, 1e6), 0.0)
+    with np.errstate(invalid="ignore"):
+        total = (lim.sum(axis=1) + cond.sum(axis=1) / max(problem.mu_min, 1e-12)
+                 + step_v.sum(axis=(1, 2)) + 10 * ik.sum(axis=1))
+    return np.where(np.isfinite(total), total, np.inf), sign[:, 0]
+
+
+def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator,
+                    count: int) -> tuple[list[Start], int]:
+    """Up to `count` screened starts (in sampling order) and the number of samples drawn;
+    when none passes, the FALLBACK_STARTS least-violating ones, marked unscreened."""
+    batch = max(32, 8 * count)
+    good: list[Start] = []
+    spare: list[Start] = []
+    drawn = 0
+    for _ in range(ROUNDS):
+        rho, centre, q, qd, qdd, err, det, mu = _batch(problem, kin, rng, batch)
+        drawn += batch
+        violation, sign = _violation(problem, q, qd, qdd, err, det, mu)
+        for i in range(batch):
+            start = Start(rho[i], centre[i], q[i], qd[i], qdd[i], int(sign[i]) or 1,
+                          bool(violation[i] == 0), float(violation[i]))
+            (good if start.screened else spare).append(start)
+        if len(good) >= count:
+            return good[:count], drawn
+    if good:
+        return good, drawn
+    spare = [s for s in spare if np.isfinite(s.violation)]
+    spare.sort(key=lambda s: s.violation)
+    return spare[:FALLBACK_STARTS], drawn

@@ -16,7 +16,7 @@ from synth_cli.bench.methods import (BoundCall, InvDyn, Pinocchio, RegMult, RegM
                                      relative_deviation)
 from synth_cli.bench.problem import Kernels, StackLayout, make_problem, random_deltas
 from synth_cli.bench.report import robot_summary
-from synth_cli.bench.timing import Stats, linear_fit, measure
+from synth_cli.bench.timing import Protocol, Stats, linear_fit, measure
 from synth_cli.cli.main import main
 from synth_cli.errors import SolveError
 from synth_cli.robots import REFERENCE_ROBOTS
@@ -50,7 +50,9 @@ def test_all_methods_agree(problem, layout):
     assert relative_deviation(pin_tau, ref) <= 1e-9
     small_chunks = 8 * p.n_samples * p.n * 3  # three deltas per product: three chunks
     for m in (InvDyn(p, "beta"), RegMult(p, layout), RegMultBatched(p, layout),
-              RegMultBatched(p, layout, max_chunk_bytes=small_chunks)):
+              RegMultBatched(p, layout, max_chunk_bytes=small_chunks),
+              RegMultBatched(p, layout, block_bytes=1),  # sample blocks of 16, 16, 8
+              RegMultBatched(p, layout, max_chunk_bytes=small_chunks, block_bytes=1)):
         assert relative_deviation(m.torques(deltas), ref) <= 1e-9, m.name
     # each delta's torques differ from the others' (the methods do not reuse one result)
     assert relative_deviation(ref[1:], ref[:-1]) > 1e-3
@@ -127,16 +129,17 @@ def test_agreement_check_rejects_a_wrong_method(problem, monkeypatch):
         bench_run._check([InvDyn(p), Wrong(p)], deltas[:2])
 
 
-def test_measure_and_linear_fit_on_synthetic_data():
-    calls = {"a": 0, "b": 0}
+@pytest.mark.parametrize("protocol", list(Protocol))
+def test_measure_and_linear_fit_on_synthetic_data(protocol):
+    calls = []
 
-    def count(name):
-        def fn():
-            calls[name] += 1
-        return fn
-    stats = measure({"a": count("a"), "b": count("b")}, repeats=4)
-    assert calls == {"a": 5, "b": 5} and stats["a"].repeats == 4
-    assert stats["a"].min_s <= stats["a"].median_s <= stats["a"].max_s
+    def record(name):
+        return lambda: calls.append(name)
+    stats = measure({"a": record("a"), "b": record("b")}, repeats=4, protocol=protocol)
+    assert stats["a"].repeats == 4 and stats["a"].min_s <= stats["a"].max_s
+    expected = "ab" + ("aabbbbaa" * 2 if protocol is Protocol.WARM else "abba" * 2)
+    assert "".join(calls) == expected
+    assert stats["b"].min_s <= stats["b"].median_s <= stats["b"].max_s
     fixed, slope = linear_fit([1, 2, 5, 10, 100], [2 + 3 * k for k in (1, 2, 5, 10, 100)])
     assert fixed == pytest.approx(2) and slope == pytest.approx(3)
 

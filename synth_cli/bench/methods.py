@@ -23,6 +23,8 @@ from .pinref import PinocchioChain
 from .problem import Problem, StackLayout
 
 MAX_CHUNK_BYTES = 256 * 2**20
+BLOCK_BYTES = 2**20  # stack and output per sample block: half of a 2 MiB L2 cache
+MIN_BLOCK = 16
 
 
 class BoundCall:
@@ -130,7 +132,18 @@ class _Stack:
             self.K = k.base.K[np.concatenate(cols)]                   # (sum nz, 10 n)
             ends = np.cumsum([len(c) for c in cols])
             self.offsets = list(zip(np.r_[0, ends[:-1]], ends))
+        self.rows_per_sample = n if layout is StackLayout.DENSE else 1
+        self.entries_per_sample = sum(b.shape[1] for b in self.blocks) * self.rows_per_sample
         self.compute = BoundCall(self.f, _inputs(problem), self.bufs)
+
+    def sample_blocks(self, block: int):
+        """[(s0, s1, compute samples s0..s1 of the stack)], blocks of `block` samples."""
+        p, out = self.p, []
+        for s0 in range(0, p.n_samples, block):
+            s1 = min(p.n_samples, s0 + block)
+            args = [p.q[s0:s1], p.qd[s0:s1], p.qdd[s0:s1], p.kernels.rho, p.gravity_mps2]
+            out.append((s0, s1, BoundCall(self.f, args, [b[s0:s1] for b in self.bufs])))
+        return out
 
 
 class RegMult:
@@ -172,36 +185,47 @@ class RegMult:
 
 
 class RegMultBatched:
+    """Sample-blocked: the stack is computed block by block (`block_bytes` of stack and output
+    per block, so both stay in the L2 cache) and each block is multiplied at once; the whole
+    stack is still computed exactly once and kept."""
+
     name = "regmult_batched"
 
     def __init__(self, problem: Problem, layout: StackLayout = StackLayout.JOINT_NONZERO,
-                 max_chunk_bytes: int = MAX_CHUNK_BYTES):
-        self.p, self.layout, self.max_chunk_bytes = problem, layout, max_chunk_bytes
+                 max_chunk_bytes: int = MAX_CHUNK_BYTES, block_bytes: int | None = BLOCK_BYTES):
+        self.p, self.layout = problem, layout
+        self.max_chunk_bytes, self.block_bytes = max_chunk_bytes, block_bytes
 
     def bind(self, deltas):
         deltas = np.ascontiguousarray(deltas, dtype=float)
         st = _Stack(self.p, self.layout)
         n_s, n, k = self.p.n_samples, self.p.n, len(deltas)
         width = max(1, min(k, self.max_chunk_bytes // (8 * n_s * n)))
-        chunks = []
+        per_sample = 8 * (st.entries_per_sample + n * width)
+        block = n_s if self.block_bytes is None else \
+            int(min(n_s, max(MIN_BLOCK, self.block_bytes // per_sample)))
+        r = st.rows_per_sample
+        chunks, products = [], []
         for c0 in range(0, k, width):
             c1 = min(k, c0 + width)
             bmat = np.empty((st.K.shape[0], c1 - c0))
             rows = [bmat[a:b] for a, b in st.offsets]
-            if self.layout is StackLayout.DENSE:
-                out = np.empty((n_s * n, c1 - c0))
-                outs = [out]
-            else:
-                out = np.empty((n, n_s, c1 - c0))
-                outs = list(out)
-            chunks.append((deltas[c0:c1].T, bmat, list(zip(st.blocks, rows, outs)), out))
+            out = np.empty((n_s * n, c1 - c0) if self.layout is StackLayout.DENSE
+                           else (n, n_s, c1 - c0))
+            outs = [out] if self.layout is StackLayout.DENSE else list(out)
+            chunks.append((deltas[c0:c1].T, bmat, out))
+            products.append(list(zip(st.blocks, rows, outs)))
+        plan = [(call, [(blk[s0 * r:s1 * r], rows, o[s0 * r:s1 * r])
+                        for triples in products for blk, rows, o in triples])
+                for s0, s1, call in st.sample_blocks(block)]
 
         def run():
-            st.compute()
-            for dt, bmat, triples, _ in chunks:
+            for dt, bmat, _ in chunks:
                 np.matmul(st.K, dt, out=bmat)
-                for block, rows, o in triples:
-                    np.matmul(block, rows, out=o)
+            for call, triples in plan:
+                call()
+                for blk, rows, o in triples:
+                    np.matmul(blk, rows, out=o)
 
         def result():
             parts = []
@@ -212,6 +236,7 @@ class RegMultBatched:
                     parts.append(out.transpose(2, 1, 0))
             return np.concatenate(parts, axis=0)
         run.result = result
+        run.block = block
         return run
 
     def torques(self, deltas):

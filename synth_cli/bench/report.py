@@ -105,6 +105,7 @@ def document(cfg: BenchConfig, robots, sweep, env: dict, command: str | None = N
            "config": {"robots": list(cfg.robots), "samples": cfg.samples,
                       "iterations": list(cfg.iterations), "repeats": cfg.repeats,
                       "threads": cfg.threads, "seed": cfg.seed, "layout": cfg.layout.value,
+                      "protocol": cfg.protocol.value,
                       "pinocchio": cfg.pinocchio, "ratio_robot": cfg.ratio_robot,
                       "ratio_samples": list(cfg.ratio_samples),
                       "ratio_iterations": list(cfg.ratio_iterations)},
@@ -129,7 +130,7 @@ def text(doc: dict) -> str:
     """The document as a few readable tables (milliseconds, medians)."""
     env, cfg = doc["environment"], doc["config"]
     lines = [f"synth bench: N_T = {cfg['samples']}, {cfg['repeats']} repeats, "
-             f"{cfg['threads']} thread(s), regressor layout {cfg['layout']}",
+             f"{cfg['threads']} thread(s), layout {cfg['layout']}, protocol {cfg['protocol']}",
              f"BLAS {env['blas']['library']} threads={env['blas']['threads']}; "
              f"env {', '.join(f'{k}={v}' for k, v in env['env'].items() if v is not None)}", ""]
     for name, r in doc["robots"].items():

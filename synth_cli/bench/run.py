@@ -16,7 +16,7 @@ from ..errors import ConfigError, SolveError
 from . import pinref
 from .methods import InvDyn, Pinocchio, RegMult, RegMultBatched, relative_deviation
 from .problem import Kernels, StackLayout, make_problem, random_deltas
-from .timing import Stats, measure
+from .timing import Protocol, Stats, measure
 
 log = logging.getLogger(__name__)
 
@@ -35,6 +35,7 @@ class BenchConfig:
     threads: int = 1
     seed: int = 0
     layout: StackLayout = StackLayout.JOINT_NONZERO
+    protocol: Protocol = Protocol.WARM
     pinocchio: bool = True
     ratio_robot: str | None = "lwr"
     ratio_samples: tuple[int, ...] = RATIO_SAMPLES
@@ -113,9 +114,10 @@ def bench_robot(kernels: Kernels, cfg: BenchConfig, rng: np.random.Generator) ->
                       (int(sum(len(c) for c in cols)), kernels.n * kernels.base.n_beta),
                       cfg.samples, variant, agreement, sorted(cfg.iterations),
                       {m.name: [] for m in methods})
-    for k in res.iterations:
+    for i, k in enumerate(res.iterations):
         log.info("bench %s: N_T = %d, k = %d", kernels.robot, cfg.samples, k)
-        stats = measure({m.name: m.bind(deltas[:k]) for m in methods}, cfg.repeats)
+        stats = measure({m.name: m.bind(deltas[:k]) for m in methods}, cfg.repeats,
+                        cfg.protocol, rotate=i)
         for name, s in stats.items():
             res.stats[name].append(s)
     return res
@@ -133,9 +135,10 @@ def bench_sweep(kernels: Kernels, cfg: BenchConfig, rng: np.random.Generator) ->
         res.agreement[n_samples] = max(_check(methods, deltas[:3]).values())
         res.invdyn_variants.append(_choose_invdyn(problem, deltas[:10], cfg.repeats))
         methods[0] = InvDyn(problem, res.invdyn_variants[-1])
-        for k in ks:
+        for i, k in enumerate(ks):
             log.info("bench sweep %s: N_T = %d, k = %d", kernels.robot, n_samples, k)
-            stats = measure({m.name: m.bind(deltas[:k]) for m in methods}, cfg.repeats)
+            stats = measure({m.name: m.bind(deltas[:k]) for m in methods}, cfg.repeats,
+                            cfg.protocol, rotate=i)
             for name, s in stats.items():
                 res.stats[name][k].append(s)
     return res

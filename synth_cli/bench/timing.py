@@ -1,17 +1,27 @@
-"""Wall-clock measurement: one warm-up call, then repeats interleaved across the methods.
+"""Wall-clock measurement: repeats interleaved across the methods, after a warm-up.
 
-Interleaving (all methods once per repeat, the order rotated) spreads the drift of a shared,
-noisy machine over every method alike, so ratios are fairer than back-to-back blocks.
+Every repeat runs all methods, the order rotated, so drift of a shared, noisy machine hits every
+method alike. Two protocols for the cache state a timed call starts from:
+`WARM` (default): each timed call directly follows an untimed call of the same method, as in
+loop 3, which repeats one method on its own data (the paper's timing loops do the same);
+`COLD`: each timed call follows another method's call, whose buffers fill the caches; this
+penalizes the cache-resident regressor stack (about 20 % for regmult_batched, LWR, N_T = 1000).
 """
 
 from __future__ import annotations
 
+import enum
 import gc
 import time
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
 import numpy as np
+
+
+class Protocol(enum.Enum):
+    WARM = "warm"
+    COLD = "cold"
 
 
 @dataclass(frozen=True)
@@ -27,27 +37,34 @@ class Stats:
         return cls(float(np.median(a)), float(a.min()), float(a.max()), int(a.size))
 
 
-def measure(runs: Mapping[str, Callable[[], None]], repeats: int) -> dict[str, Stats]:
-    """Median, min and max seconds of every callable over `repeats` interleaved calls."""
+def measure(runs: Mapping[str, Callable[[], None]], repeats: int,
+            protocol: Protocol = Protocol.WARM, rotate: int = 0) -> dict[str, Stats]:
+    """Median, min and max seconds of every callable over `repeats` timed calls; `rotate`
+    shifts the method order (pass the point index)."""
     names = list(runs)
-    for name in names:  # warm-up: page faults of fresh buffers, caches, lazy loading
-        runs[name]()
+    names = names[rotate % len(names):] + names[:rotate % len(names)]
+    order = [(name, False) for name in names]  # warm-up: page faults of fresh buffers
+    for r in range(repeats):
+        for i in range(len(names)):
+            name = names[(i + r) % len(names)]
+            if protocol is Protocol.WARM:
+                order.append((name, False))
+            order.append((name, True))
     times: dict[str, list[float]] = {name: [] for name in names}
     enabled = gc.isenabled()
     gc.disable()
     try:
         clock = time.perf_counter
-        for r in range(repeats):
-            for i in range(len(names)):
-                name = names[(i + r) % len(names)]
-                fn = runs[name]
-                t0 = clock()
-                fn()
+        for name, timed in order:
+            fn = runs[name]
+            t0 = clock()
+            fn()
+            if timed:
                 times[name].append(clock() - t0)
     finally:
         if enabled:
             gc.enable()
-    return {name: Stats.of(times[name]) for name in names}
+    return {name: Stats.of(times[name]) for name in runs}
 
 
 def linear_fit(ks, seconds) -> tuple[float, float]:

@@ -37,6 +37,9 @@ def _ints(option: str, text: str | None) -> tuple[int, ...] | None:
               help="Seed of the trajectories and deltas.")
 @click.option("--layout", type=click.Choice(["nonzero", "dense"]), default="nonzero",
               show_default=True, help="Regressor stack: per-joint non-zero columns, or dense.")
+@click.option("--protocol", type=click.Choice(["warm", "cold"]), default="warm",
+              show_default=True, help="Each timed call after an untimed call of the same "
+              "method (warm caches) or after another method's call (cold).")
 @click.option("--ratio-robot", default="lwr", show_default=True,
               help="Robot of the right panel ('none' to skip it).")
 @click.option("--ratio-samples", default=None,
@@ -51,7 +54,7 @@ def _ints(option: str, text: str | None) -> tuple[int, ...] | None:
               help="Write the two-panel figure (PNG) here.")
 @click.option("--quick", is_flag=True,
               help="Fewer points and repeats (under a minute; CI's smoke test).")
-def bench(robots, samples, iterations, repeats, threads, seed, layout, ratio_robot,
+def bench(robots, samples, iterations, repeats, threads, seed, layout, protocol, ratio_robot,
           ratio_samples, ratio_iterations, pinocchio, fmt, plot_path, quick):
     """Time invdyn, regmult, regmult_batched and Pinocchio over delta iterations (Fig. 4)."""
     if threads < 1:
@@ -64,6 +67,7 @@ def bench(robots, samples, iterations, repeats, threads, seed, layout, ratio_rob
     from ..bench.report import document, environment, text
     from ..bench.run import QUICK, BenchConfig, run_bench
     from ..bench.threads import set_blas_threads
+    from ..bench.timing import Protocol
     from ..robots import REFERENCE_ROBOTS
 
     names = tuple(r.strip() for r in robots.split(",") if r.strip())
@@ -79,7 +83,8 @@ def bench(robots, samples, iterations, repeats, threads, seed, layout, ratio_rob
     defaults = QUICK if quick else {}
     options = {k: v if v is not None else defaults.get(k) for k, v in given.items()}
     cfg = BenchConfig(robots=names, samples=samples, threads=threads, seed=seed,
-                      layout=StackLayout(layout), pinocchio=pinocchio, ratio_robot=ratio,
+                      layout=StackLayout(layout), protocol=Protocol(protocol),
+                      pinocchio=pinocchio, ratio_robot=ratio,
                       **{k: v for k, v in options.items() if v is not None})
     set_blas_threads(threads)
     env = environment(cfg)

@@ -1,0 +1,176 @@
+"""Regressor stacks: torques and wrenches equal direct inverse dynamics; the HDF5 cache is keyed,
+identical across processes, rebuilds corrupted entries and survives a writer killed mid-write."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import signal
+import subprocess
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from chains import random_chain, random_delta
+from loop3_cases import sine_trajectory
+from synth_cli.regressors import CacheWarning, RegressorCache, regressor_stack, stack_key
+from synth_cli.robots import reference_chain, reference_delta
+from synth_cli.symbolic import build_model, compiled
+
+G = np.array([0.0, 0.0, -9.81])
+
+
+def _case(name="scara", n_samples=120):
+    chain = reference_chain(name)
+    t, q, qd, qdd = sine_trajectory(chain.n, n_samples, 0.8, phase=np.arange(chain.n))
+    return chain, np.array(chain.rho_vector()), t, q, qd, qdd
+
+
+def _rel(a, b):
+    return np.abs(a - b).max() / np.abs(b).max()
+
+
+@pytest.mark.parametrize("robot", ["lwr", "scara"])
+def test_stack_torques_and_wrenches_equal_direct_dynamics(robot):
+    chain, rho, t, q, qd, qdd = _case(robot, 200)
+    stack = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=False)
+    model = build_model(chain)
+    delta = reference_delta(robot)
+    tau = compiled(model.invdyn)(q, qd, qdd, rho, G, delta)
+    assert _rel(stack.torques(delta), tau) <= 1e-9
+    w = compiled(model.wrench)(q, qd, qdd, rho, G, delta)
+    assert _rel(stack.wrenches(delta), w) <= 1e-9
+    many = np.column_stack([delta, 2 * delta])                 # several designs at once
+    assert _rel(stack.torques(many)[..., 1], 2 * tau) <= 1e-9
+
+
+def test_random_chain_with_prismatic_joints_and_tilted_gravity():
+    rng = np.random.default_rng(7)
+    chain, rho = random_chain(rng, 5)
+    t, q, qd, qdd = sine_trajectory(chain.n, 100, 0.7, phase=rng.uniform(0, 6, chain.n))
+    g = np.array([1.0, -2.0, -9.5])
+    stack = regressor_stack(chain, rho, q, qd, qdd, g, t, cache=False)
+    delta = random_delta(rng, chain.n)
+    tau = compiled(build_model(chain).invdyn)(q, qd, qdd, rho, g, delta)
+    assert _rel(stack.torques(delta), tau) <= 1e-9
+
+
+def test_key_depends_on_everything_that_determines_the_stack():
+    chain, rho, t, q, qd, qdd = _case()
+    key = stack_key(chain, rho, q, qd, qdd, G, t)
+    assert key == stack_key(chain, rho.copy(), q.copy(), qd, qdd, list(G), t)
+    q2 = q.copy()
+    q2[17, 1] += 1e-12
+    others = [stack_key(chain, rho * 1.01, q, qd, qdd, G, t),
+              stack_key(chain, rho, q2, qd, qdd, G, t),
+              stack_key(chain, rho, q, qd, qdd, [0, 0, -9.80], t),
+              stack_key(chain, rho, q, qd, qdd, G, t + 1),
+              stack_key(chain, rho, q, qd, qdd, G, t, wrenches=False),
+              stack_key(reference_chain("industrial"), [0.4, 0.025, 0.455, 0.035, 0.42, 0.08],
+                        *sine_trajectory(6, 120, 0.8)[1:], G)]
+    assert len({key, *others}) == len(others) + 1
+
+
+def test_cache_hit_returns_identical_arrays(tmp_path):
+    chain, rho, t, q, qd, qdd = _case()
+    first = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)
+    again = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)
+    assert not first.from_cache and again.from_cache
+    for name in ("phi_beta", "phi_wrench", "K", "q", "rho"):
+        a = getattr(first, name) if name != "K" else first.base.K
+        b = getattr(again, name) if name != "K" else again.base.K
+        assert np.array_equal(a, b)
+    assert again.base.independent == first.base.independent
+    assert again.base.names == first.base.names
+    with h5py.File(RegressorCache(tmp_path).path(first.key)) as f:
+        assert f["phi_wrench"].chunks is not None and f["phi_wrench"].compression == "lzf"
+
+
+def _digest_in_worker(cache_dir: str) -> tuple[str, bool]:
+    chain, rho, t, q, qd, qdd = _case()
+    s = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=cache_dir)
+    h = hashlib.sha256(s.phi_beta.tobytes() + s.phi_wrench.tobytes() + s.base.K.tobytes())
+    return h.hexdigest(), s.from_cache
+
+
+def test_identical_across_concurrent_processes(tmp_path):
+    with ProcessPoolExecutor(3, mp_context=get_context("spawn")) as pool:
+        results = list(pool.map(_digest_in_worker, [str(tmp_path)] * 3))
+    mine, hit = _digest_in_worker(str(tmp_path))
+    assert hit                                       # the workers left a valid entry
+    assert {d for d, _ in results} == {mine}
+    assert not list(tmp_path.rglob("*.tmp"))         # no temporary files left behind
+
+
+def _corrupt_bytes(path: Path):
+    data = bytearray(path.read_bytes())
+    mid = len(data) // 2
+    data[mid:mid + 4096] = os.urandom(4096)
+    path.write_bytes(bytes(data))
+
+
+def _change_value(path: Path):
+    with h5py.File(path, "r+") as f:
+        f["phi_beta"][3, 0, 0] += 1.0
+
+
+def _change_key(path: Path):
+    with h5py.File(path, "r+") as f:
+        f.attrs["key"] = "0" * 64
+
+
+def _truncate(path: Path):
+    path.write_bytes(path.read_bytes()[:1000])
+
+
+@pytest.mark.parametrize("damage", [_corrupt_bytes, _change_value, _change_key, _truncate])
+def test_corrupted_entry_is_rebuilt_with_a_warning(tmp_path, damage):
+    chain, rho, t, q, qd, qdd = _case()
+    fresh = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)
+    path = RegressorCache(tmp_path).path(fresh.key)
+    damage(path)
+    with pytest.warns(CacheWarning):
+        rebuilt = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)
+    assert not rebuilt.from_cache
+    assert np.array_equal(rebuilt.phi_beta, fresh.phi_beta)
+    assert np.array_equal(rebuilt.phi_wrench, fresh.phi_wrench)
+    healed = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)
+    assert healed.from_cache and np.array_equal(healed.phi_beta, fresh.phi_beta)
+
+
+KILLED_WRITER = """
+import os, sys, time
+sys.path.insert(0, {tests!r})
+import synth_cli.regressors.cache as cache
+real = cache.RegressorCache._write
+def slow_write(tmp, stack):
+    real(tmp, stack)
+    print("written", flush=True)
+    time.sleep(60)                       # killed here: the complete temporary file exists
+cache.RegressorCache._write = staticmethod(slow_write)
+from test_regressor_cache import _case, G
+chain, rho, t, q, qd, qdd = _case()
+cache.regressor_stack(chain, rho, q, qd, qdd, G, t, cache={cache!r})
+"""
+
+
+def test_writer_killed_mid_write_leaves_no_entry(tmp_path):
+    code = KILLED_WRITER.format(tests=str(Path(__file__).parent), cache=str(tmp_path))
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "written"
+        assert list(tmp_path.rglob("*.tmp"))
+    finally:
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+    chain, rho, t, q, qd, qdd = _case()
+    key = stack_key(chain, rho, q, qd, qdd, G, t)
+    assert not RegressorCache(tmp_path).path(key).exists()
+    s = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)
+    assert not s.from_cache
+    assert regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path).from_cache

@@ -38,4 +38,4 @@ def catalogs(motors=(), gears=(), linear_drives=(), od=(0.04,), wall=(0.002,),
              density=2700.0, yield_pa=276e6):
     return Catalogs(tuple(motors), tuple(gears), tuple(linear_drives),
                     TubeSet(tuple(od), tuple(wall),
-                            (Material("test", density, yield_pa, "test"),)))
+                            (Material("Al 6061-T6", density, yield_pa, "hand-made test material"),)))

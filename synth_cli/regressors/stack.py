@@ -140,6 +140,7 @@ def compute_stack(chain: Chain, rho, q, qd, qdd, gravity, t=None,
     model = _model(chain)
     base = identify_base_parameters(model, rho, gravity=g, **IDENTIFY)
     phi_beta = _base_function(chain, base.independent)(q, qd, qdd, rho, g)
+    phi_beta = phi_beta.reshape(q.shape[0], chain.n, base.n_beta)   # (N, n) when n_beta = 1
     phi_w = _wrench_function(chain)(q, qd, qdd, rho, g) if wrenches else None
     return RegressorStack(chain, rho, g, t, q, qd, qdd, base, phi_beta, phi_w,
                           stack_key(chain, rho, q, qd, qdd, g, t, wrenches))

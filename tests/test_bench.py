@@ -182,12 +182,12 @@ def test_quick_json_schema(quick_json):
     for key in ("python", "numpy", "casadi", "cpu", "cpu_count", "synth"):
         assert env[key]
     assert set(doc["robots"]) == set(REFERENCE_ROBOTS)
-    for name, r in doc["robots"].items():
-        methods = {"invdyn", "regmult", "regmult_batched"} | ({"pinocchio"} if _has_pin() else set())
+    methods = {"invdyn", "regmult", "regmult_batched"} | ({"pinocchio"} if _has_pin() else set())
+    for r in doc["robots"].values():
         assert set(r["methods"]) == methods
         assert max(r["agreement"].values()) <= 1e-9
         assert r["invdyn_variant"] in ("delta", "beta")
-        for m, series in r["methods"].items():
+        for series in r["methods"].values():
             assert len(series["median_s"]) == len(r["iterations"])
             for lo, mid, hi in zip(series["min_s"], series["median_s"], series["max_s"]):
                 assert 0 < lo <= mid <= hi

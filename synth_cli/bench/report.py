@@ -93,6 +93,9 @@ def headline(robots: list[RobotResult], sweep: SweepResult | None) -> dict:
             i = r.iterations.index(100)
             out["batched_over_invdyn_k100"] = s["ratios"]["regmult_batched"][i]
             out["regmult_over_invdyn_k100"] = s["ratios"]["regmult"][i]
+            # ratio of the fastest repeats: robust against other load on a shared machine
+            out["batched_over_invdyn_k100_min"] = (r.stats["regmult_batched"][i].min_s
+                                                   / r.stats["invdyn"][i].min_s)
         out["regmult_break_even_k"] = s["break_even_k"]
         out["pinocchio_over_batched_per_delta"] = s.get("pinocchio_over_batched_per_delta")
     return out
@@ -100,7 +103,7 @@ def headline(robots: list[RobotResult], sweep: SweepResult | None) -> dict:
 
 def document(cfg: BenchConfig, robots, sweep, env: dict, command: str | None = None) -> dict:
     doc = {"schema": SCHEMA,
-           "created": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+           "created": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
            "command": command,
            "config": {"robots": list(cfg.robots), "samples": cfg.samples,
                       "iterations": list(cfg.iterations), "repeats": cfg.repeats,
@@ -129,10 +132,12 @@ def _ms(x: float) -> str:
 def text(doc: dict) -> str:
     """The document as a few readable tables (milliseconds, medians)."""
     env, cfg = doc["environment"], doc["config"]
-    lines = [f"synth bench: N_T = {cfg['samples']}, {cfg['repeats']} repeats, "
-             f"{cfg['threads']} thread(s), layout {cfg['layout']}, protocol {cfg['protocol']}",
-             f"BLAS {env['blas']['library']} threads={env['blas']['threads']}; "
-             f"env {', '.join(f'{k}={v}' for k, v in env['env'].items() if v is not None)}", ""]
+    settings = ", ".join(f"{k}={v}" for k, v in env["env"].items() if v is not None)
+    lines = [(f"synth bench: N_T = {cfg['samples']}, {cfg['repeats']} repeats, "
+              f"{cfg['threads']} thread(s), layout {cfg['layout']}, "
+              f"protocol {cfg['protocol']}"),
+             f"BLAS {env['blas']['library']} threads={env['blas']['threads']}; env {settings}",
+             ""]
     for name, r in doc["robots"].items():
         methods = list(r["methods"])
         lines.append(f"{name} (dof {r['dof']}, dim beta {r['n_beta']}, invdyn in "
@@ -167,6 +172,7 @@ def text(doc: dict) -> str:
     s = doc["summary"]
     if "batched_over_invdyn_k100" in s:
         lines.append(f"{s['robot']}: regmult_batched/invdyn at k=100: "
-                     f"{s['batched_over_invdyn_k100']:.3f} (paper's RegMult: "
+                     f"{s['batched_over_invdyn_k100']:.3f} (medians; fastest repeats "
+                     f"{s['batched_over_invdyn_k100_min']:.3f}; paper's RegMult: "
                      f"{PAPER['ratio_k100_nt1000']:.2f})")
     return "\n".join(lines)

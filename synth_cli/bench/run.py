@@ -51,8 +51,8 @@ class BenchConfig:
                 raise ConfigError(f"bench option {key}: needs positive integers, got {values}")
 
 
-QUICK = dict(iterations=(1, 2, 5, 20, 100), repeats=3, ratio_samples=(10, 100, 1000),
-             ratio_iterations=(10, 100))
+QUICK = {"iterations": (1, 2, 5, 20, 100), "repeats": 3, "ratio_samples": (10, 100, 1000),
+         "ratio_iterations": (10, 100)}
 
 
 @dataclass

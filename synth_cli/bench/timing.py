@@ -13,8 +13,8 @@ from __future__ import annotations
 import enum
 import gc
 import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Mapping
 
 import numpy as np
 
@@ -32,7 +32,7 @@ class Stats:
     repeats: int
 
     @classmethod
-    def of(cls, seconds) -> "Stats":
+    def of(cls, seconds) -> Stats:
         a = np.asarray(seconds, dtype=float)
         return cls(float(np.median(a)), float(a.min()), float(a.max()), int(a.size))
 

@@ -116,10 +116,9 @@ def reference_constraints(stack, pr, x, safety_factor=2.0):
         u = sp.geometry.tube_end[i] / np.linalg.norm(sp.geometry.tube_end[i])
         f, m = wrench[:, 6 * i:6 * i + 3], wrench[:, 6 * i + 3:6 * i + 6]
         axial, torsion = f @ u, m @ u
-        shear = np.linalg.norm(f - np.outer(axial, u), axis=1)
         bend = np.linalg.norm(m - np.outer(torsion, u), axis=1)
-        sigma = np.abs(axial) / area + bend / w_b
-        tau_s = np.abs(torsion) / (2 * w_b) + 2 * shear / area
+        sigma = np.abs(axial) / area + bend / w_b          # outer fibre: no transverse shear
+        tau_s = np.abs(torsion) / (2 * w_b)
         vm = np.sqrt(sigma**2 + 3 * tau_s**2).max()
         out[f"stress{i + 1}"] = vm / (mat.yield_strength_pa / safety_factor) - 1
     return out, energy
@@ -192,10 +191,8 @@ def _pendulum_parts(limit_name, limit, r=50.0, eta=0.8):
 
 def _hand_static_values(r=50.0, eta=0.8):
     moment = 9.81 * (M_P * L + M_T * L / 2)        # horizontal arm at q = 0
-    shear = 9.81 * (M_P + M_T)
     big, small = OD / 2, OD / 2 - WALL
-    area, w_b = math.pi * (big**2 - small**2), math.pi * (big**4 - small**4) / (4 * big)
-    vm = math.sqrt((moment / w_b) ** 2 + 3 * (2 * shear / area) ** 2)
+    vm = moment / (math.pi * (big**4 - small**4) / (4 * big))   # pure bending, M / W_b
     tm = moment / (r * eta)                        # at rest: the motoring factor
     return {"motor_peak1": tm, "motor_rms1": tm, "gear_repeated_peak1": moment,
             "gear_rated1": moment, "stress1": vm}

@@ -4,8 +4,8 @@ With the kinematics fixed, joint torques are affine in the design quantities c (
 tau(t) = Phi_beta(t) K (delta_0 + A c). The product Phi_beta K [A, delta_0] is formed once, its
 rows joint by joint and pre-multiplied by sign(qd), so that for all samples and all designs the
 torques are one matrix-matrix product; a positive entry then means the drive delivers power
-(motoring), a negative one that it absorbs power (generating). Samples where qd = 0 are moved to
-the end of each joint's block and always use the motoring factor.
+(motoring), a negative one that it absorbs power (generating). A sample where qd = 0 enters
+twice, with + and - sign, so its |tau| is always counted with the (larger) motoring factor.
 
 Per joint: gear output torque tau; with the reflected inertia r^2 J qdd added, the motor torque
 is tau_tot / (r eta) when motoring and tau_tot eta / r when generating; motor speed r |qd|.
@@ -97,31 +97,41 @@ class PopulationEvaluator:
         phi_c = stack.phi_beta @ (stack.K @ aug)                  # N x n x (n_c + 1)
         rest = qd == 0
         sign = np.where(qd < 0, -1.0, 1.0)
-        self.moving = (~rest).sum(axis=0)
-        m = np.empty((n, n_t, aug.shape[1]))
-        self.qdd_s = np.empty((n, n_t))
-        self.w_s = np.empty((n, n_t))
+        n_rows = n_t + int(rest.sum(axis=0).max())
+        m = np.zeros((n, n_rows, aug.shape[1]))
+        qdd_s, w_s = np.zeros((n, n_rows)), np.zeros((n, n_rows))
+        n_cc = aug.shape[1]
+        self.gram = np.zeros((2, n, n_cc, n_cc))                  # moving, rest
+        self.h, self.q2 = np.zeros((2, n, n_cc)), np.zeros((2, n))
         for j in range(n):
-            order = np.argsort(rest[:, j], kind="stable")
-            m[j] = sign[order, j, None] * phi_c[order, j, :]
-            self.qdd_s[j] = sign[order, j] * qdd[order, j]
+            mov, rst = np.flatnonzero(~rest[:, j]), np.flatnonzero(rest[:, j])
+            k, r = mov.size, rst.size
+            # moving rows times sign(qd); rest rows twice, with + and - sign; zero padding
+            m[j, :k] = sign[mov, j, None] * phi_c[mov, j]
+            m[j, k:k + r], m[j, k + r:k + 2 * r] = phi_c[rst, j], -phi_c[rst, j]
+            qdd_s[j, :k] = sign[mov, j] * qdd[mov, j]
+            qdd_s[j, k:k + r], qdd_s[j, k + r:k + 2 * r] = qdd[rst, j], -qdd[rst, j]
             if weights is not None:
-                self.w_s[j] = np.abs(qd[order, j]) * weights[order]
-        self.gram = np.einsum("jti,jtk->jik", m, m)               # sums of squares of tau
-        self.h = np.einsum("jti,jt->ji", m, self.qdd_s)
-        self.q2 = np.einsum("jt,jt->j", self.qdd_s, self.qdd_s)
-        self.m = np.ascontiguousarray(m, dtype=dtype)             # n x N x (n_c + 1)
-        self.qdd_s = self.qdd_s.astype(dtype)
-        self.w_s = self.w_s.astype(dtype)
+                w_s[j, :k] = np.abs(qd[mov, j]) * weights[mov]
+            for a, rows in enumerate((slice(0, k), slice(k, k + r))):
+                self.gram[a, j] = m[j, rows].T @ m[j, rows]
+                self.h[a, j] = m[j, rows].T @ qdd_s[j, rows]
+                self.q2[a, j] = qdd_s[j, rows] @ qdd_s[j, rows]
+        self.gram_out = self.gram.sum(axis=0)                     # sums of squares of tau
+        self.n_rows = n_rows
+        self.m = np.ascontiguousarray(m.reshape(n * n_rows, -1), dtype=dtype)
+        self.qdd_s = np.ascontiguousarray(qdd_s[:, :, None], dtype=dtype)
+        self.w_s = w_s.astype(dtype)
         self.qd_max = np.abs(qd).max(axis=0)
         self.dtype = dtype
         self.wrench = []
         if self.stress:
             for i, rot in zip(space.tube_links, space.tube_rot):
                 w = stack.phi_wrench[:, 6 * i:6 * i + 6, :] @ aug      # N x 6 x (n_c + 1)
-                w = np.concatenate([np.einsum("ab,tbk->tak", rot, w[:, :3]),
-                                    np.einsum("ab,tbk->tak", rot, w[:, 3:])], axis=1)
-                self.wrench.append(np.ascontiguousarray(w.transpose(1, 0, 2), dtype=dtype))
+                f, mom = rot @ w[:, :3], rot @ w[:, 3:]                # in the tube frame
+                # axial force, torsion, two bending moments; transverse shear is left out
+                comp = np.stack([f[:, 0], mom[:, 0], mom[:, 1], mom[:, 2]])
+                self.wrench.append(np.ascontiguousarray(comp, dtype=dtype))  # 4 x N x n_cc
         self.names = constraint_names(space, self.stress)
 
     def __call__(self, X) -> Evaluation:
@@ -139,83 +149,69 @@ class PopulationEvaluator:
         return Evaluation(np.concatenate([p[0] for p in parts]), energy,
                           np.concatenate([p[2] for p in parts]), self.names)
 
+    def _quadratic(self, c, jr, a):
+        """Sums over row set a (0 moving, 1 rest) of (M c + qdd' jr)^2, per joint (n x P)."""
+        return (np.einsum("ip,jik,kp->jp", c, self.gram[a], c, optimize=True)
+                + 2 * jr * (self.h[a] @ c) + jr**2 * self.q2[a][:, None])
+
     def _block(self, X):
-        sp, n_t = self.space, self.n_samples
+        sp, n_t, rows = self.space, self.n_samples, self.n_rows
         n, p = sp.n, X.shape[0]
         drives, tubes = sp.drive_properties(X), sp.tube_properties(X)
         c = np.vstack([sp.quantities(X, drives, tubes), np.ones((1, p))])
         cd = c.astype(self.dtype)
-        g = np.empty((p, len(self.names)))
-        energy = np.zeros(p)
-        tj = np.empty((n_t, p), dtype=self.dtype)
-        buf = np.empty((n_t, p), dtype=self.dtype)
-        for j in range(n):
-            np.matmul(self.m[j], cd, out=tj)                 # torques of joint j, all designs
-            mv = self.moving[j]
-            r, eta, jr = drives["ratio"][j], drives["eta"][j], drives["j_reflected"][j]
-            out_peak = np.maximum(tj.max(axis=0), -tj.min(axis=0))
-            ss_out = np.einsum("ip,ik,kp->p", c, self.gram[j], c)
-            ss_tot = ss_out + 2 * jr * (self.h[j] @ c) + jr**2 * self.q2[j]
-            np.multiply.outer(self.qdd_s[j], jr.astype(self.dtype), out=buf)
-            buf += tj
-            moving = buf[:mv]
-            pos = np.maximum(moving, 0)
-            ss_pos = np.einsum("tp,tp->p", pos, pos, dtype=np.float64)
-            mx = np.maximum(moving.max(axis=0, initial=0.0), 0)
-            mn = np.maximum(-moving.min(axis=0, initial=0.0), 0)
-            if mv < n_t:
-                rest = buf[mv:]
-                ss_rest = np.einsum("tp,tp->p", rest, rest, dtype=np.float64)
-                rest_peak = np.abs(rest).max(axis=0)
-            else:
-                ss_rest, rest_peak = 0.0, 0.0
-            ss_neg = np.maximum(ss_tot - ss_pos - ss_rest, 0)
-            f_mot, f_gen = 1 / (r * eta), eta / r
-            motor_peak = np.maximum(np.maximum(f_mot * mx, f_gen * mn), f_mot * rest_peak)
-            motor_rms = np.sqrt((f_mot**2 * (ss_pos + ss_rest) + f_gen**2 * ss_neg) / n_t)
-            speed = r * self.qd_max[j]
-            k = 6 * j
-            g[:, k] = motor_peak / drives["t_peak"][j] - 1
-            g[:, k + 1] = motor_rms / drives["t_rated"][j] - 1
-            g[:, k + 2] = speed / drives["w_max"][j] - 1
-            g[:, k + 3] = speed / drives["in_w_max"][j] - 1
-            g[:, k + 4] = out_peak / drives["out_peak"][j] - 1
-            g[:, k + 5] = np.sqrt(ss_out / n_t) / drives["out_rated"][j] - 1
-            if self.need_energy:
-                energy += np.einsum("tp,t->p", pos, self.w_s[j][:mv], dtype=np.float64) / eta
+        r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
+        tau = (self.m @ cd).reshape(n, rows, p)               # all joints, samples, designs
+        out_peak = np.maximum(tau.max(axis=1), -tau.min(axis=1))
+        ss_out = np.einsum("ip,jik,kp->jp", c, self.gram_out, c, optimize=True)
+        tau += self.qdd_s * jr.astype(self.dtype)[:, None, :]  # + reflected rotor inertia
+        mx = np.maximum(tau.max(axis=1), 0)
+        mn = np.maximum(-tau.min(axis=1), 0)
+        pos = np.maximum(tau, 0, out=tau)
+        ss_pos = np.einsum("jtp,jtp->jp", pos, pos).astype(np.float64)
+        ss_rest = self._quadratic(c, jr, 1)
+        ss_neg = np.maximum(self._quadratic(c, jr, 0) - (ss_pos - ss_rest), 0)
+        f_mot, f_gen = 1 / (r * eta), eta / r
+        motor_peak = np.maximum(f_mot * mx, f_gen * mn)   # f_gen <= f_mot: rest rows are exact
+        motor_rms = np.sqrt((f_mot**2 * ss_pos + f_gen**2 * ss_neg) / n_t)
+        speed = r * self.qd_max[:, None]
+        g = np.empty((p, n, 6))
+        g[:, :, 0] = (motor_peak / drives["t_peak"]).T
+        g[:, :, 1] = (motor_rms / drives["t_rated"]).T
+        g[:, :, 2] = (speed / drives["w_max"]).T
+        g[:, :, 3] = (speed / drives["in_w_max"]).T
+        g[:, :, 4] = (out_peak / drives["out_peak"]).T
+        g[:, :, 5] = (np.sqrt(ss_out / n_t) / drives["out_rated"]).T
+        g = g.reshape(p, 6 * n) - 1
+        energy = None
+        if self.need_energy:
+            energy = (np.einsum("jtp,jt->jp", pos, self.w_s).astype(np.float64) / eta).sum(0)
         if self.stress:
-            k = 6 * n
             limit = sp.yield_pa / self.settings.safety_factor
-            for t, wr in enumerate(self.wrench):
-                inv_a = (1 / tubes["area"][t]).astype(self.dtype)
-                inv_wb = (1 / tubes["w_bend"][t]).astype(self.dtype)
-                sigma, tau = _section_stress(wr, cd, inv_a, inv_wb)
-                vm2 = (sigma * sigma + 3 * tau * tau).max(axis=0)
-                g[:, k + t] = np.sqrt(vm2.astype(np.float64)) / limit - 1
+            vm = np.empty((len(self.wrench), p))
+            for t, comp in enumerate(self.wrench):
+                vm[t] = _von_mises_peak(comp, c, tubes["area"][t], tubes["w_bend"][t],
+                                        self.dtype)
+            g = np.hstack([g, (vm / limit - 1).T])
         return sp.total_mass(X, drives, tubes), energy, g
 
 
-def _hypot(a, b):
-    """sqrt(a^2 + b^2) in place in a (np.hypot is several times slower)."""
-    a *= a
-    b *= b
-    a += b
-    return np.sqrt(a, out=a)
+def _von_mises_peak(comp, c, area, w_bend, dtype):
+    """max over samples of the von Mises stress at the outer fibre of a tube root, per design.
 
-
-def _section_stress(wr, c, inv_a, inv_wb):
-    """Normal and shear stress at the outer fibre of a tube root, conservatively combined:
-    sigma = |N|/A + M_b/W_b, tau = |T|/W_t + 2 V/A (W_t = 2 W_b; 2 V/A is the peak shear of
-    a thin-walled tube)."""
-    comp = [wr[k] @ c for k in range(6)]           # axial, two shear forces, torsion, bending
-    sigma = _hypot(comp[4], comp[5])
-    sigma *= inv_wb
-    np.abs(comp[0], out=comp[0])
-    comp[0] *= inv_a
-    sigma += comp[0]
-    tau = _hypot(comp[1], comp[2])
-    tau *= 2 * inv_a
-    np.abs(comp[3], out=comp[3])
-    comp[3] *= inv_wb / 2
-    tau += comp[3]
-    return sigma, tau
+    sigma = |N| / A + M_b / W_b (axial force and bending), tau = |T| / W_t (torsion, W_t = 2
+    W_b); transverse shear is zero where the bending stress peaks and is left out. The section
+    properties scale the columns of c, so each stress component is one matrix product."""
+    axial = np.abs(comp[0] @ (c / area).astype(dtype))
+    bend_a = comp[2] @ (c / w_bend).astype(dtype)
+    bend_b = comp[3] @ (c / w_bend).astype(dtype)
+    torsion = comp[1] @ (c * (np.sqrt(3.0) / (2 * w_bend))).astype(dtype)
+    bend_a *= bend_a
+    bend_b *= bend_b
+    bend_a += bend_b
+    sigma = np.sqrt(bend_a, out=bend_a)
+    sigma += axial
+    sigma *= sigma
+    torsion *= torsion
+    sigma += torsion
+    return np.sqrt(sigma.max(axis=0).astype(np.float64))

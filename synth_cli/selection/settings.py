@@ -68,7 +68,7 @@ class SelectionSettings:
     stall_generations: int = 25
     crossover_rate: float = 0.9
     mutation_rate: float | None = None   # per gene; default 1 / number of genes
-    chunk: int = 250                     # designs per evaluation block (cache-friendly)
+    chunk: int = 64                      # designs per evaluation block (cache-friendly)
     dtype: str = "float64"               # "float32" halves memory traffic (about 1e-7 relative)
     threads: int = 1                     # Python threads splitting a population (BLAS at 1)
 

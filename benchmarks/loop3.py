@@ -1,0 +1,103 @@
+"""Loop-3 benchmark: designs evaluated per second with the batched product, and a default GA run.
+
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/loop3.py [--samples 1000] [--quick]
+
+Case: the 7-DoF reference robot (lwr), a smooth joint trajectory of N_T samples, gravity -z,
+3 kg payload, the shipped catalogs (15 motors, 39 gears, 8 x 5 tube sizes; 20 genes). Reports
+the best of several repeats (the machine is shared and noisy).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from dataclasses import replace
+
+import numpy as np
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from synth_cli.catalog import load_catalogs  # noqa: E402
+from synth_cli.regressors import regressor_stack  # noqa: E402
+from synth_cli.robots import reference_chain  # noqa: E402
+from synth_cli.selection import (Payload, SelectionSettings, design_problem,  # noqa: E402
+                                 select_drivetrain)
+
+
+def trajectory(n, n_samples, period_s=2.0):
+    t = np.linspace(0, period_s, n_samples)
+    w = 2 * np.pi / period_s
+    amp = np.linspace(1.0, 0.5, n)
+    arg = w * t[:, None] + np.arange(n)
+    return t, amp * np.sin(arg), amp * w * np.cos(arg), -amp * w * w * np.sin(arg)
+
+
+def rate(problem, X, repeats):
+    problem.evaluate(X[:50])
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        problem.evaluate(X)
+        best = min(best, time.perf_counter() - t0)
+    return X.shape[0] / best
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--samples", type=int, default=1000)
+    ap.add_argument("--robot", default="lwr")
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    chain = reference_chain(args.robot)
+    t, q, qd, qdd = trajectory(chain.n, args.samples)
+    g = [0, 0, -9.81]
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        stack = regressor_stack(chain, chain.rho_vector(), q, qd, qdd, g, t, cache=tmp)
+        t1 = time.perf_counter()
+        regressor_stack(chain, chain.rho_vector(), q, qd, qdd, g, t, cache=tmp)
+        t2 = time.perf_counter()
+    print(f"{args.robot}, N_T = {args.samples}: stacks computed and stored {t1 - t0:.3f} s "
+          f"(warm compiler cache), read back {t2 - t1:.3f} s; dim beta {stack.base.n_beta}")
+    cat = load_catalogs()
+    payload = Payload(3.0)
+    base = SelectionSettings()
+    problem = design_problem(stack, cat, payload, base)
+    rng = np.random.default_rng(0)
+    X = rng.integers(0, problem.space.upper, size=(2000, problem.space.n_genes))
+    repeats = 2 if args.quick else 5
+    print("designs per second (2000 random designs, best of %d):" % repeats)
+    print("| stress | dtype | threads | chunk | designs/s |")
+    print("|---|---|---|---|---|")
+    combos = [(s, d, th, c) for s in (False, True) for d in ("float64", "float32")
+              for th in (1, 2) for c in (64, 128, 250)]
+    if args.quick:
+        combos = [(s, d, th, 128) for s in (False, True) for d in ("float64", "float32")
+                  for th in (1, 2)]
+    for stress, dtype, threads, chunk in combos:
+        st = replace(base, stress=stress, dtype=dtype, threads=threads, chunk=chunk)
+        pr = design_problem(stack, cat, payload, st)
+        print(f"| {stress} | {dtype} | {threads} | {chunk} | {rate(pr, X, repeats):,.0f} |")
+    e = problem.evaluate(X)
+    print(f"feasible among random designs: {e.feasible.mean():.2%}")
+    print("default GA (population 100, <= 100 generations, stall 25), mass objective:")
+    for label, st in (("float64, 1 thread", base),
+                      ("float32, 2 threads", replace(base, dtype="float32", threads=2))):
+        for seed in range(2 if args.quick else 3):
+            t0 = time.perf_counter()
+            res = select_drivetrain(stack, cat, payload, np.random.default_rng(seed), st)
+            wall = time.perf_counter() - t0
+            d = res.closest
+            print(f"  {label}, seed {seed}: {wall:.2f} s, {res.n_evaluations} evaluations, "
+                  f"{res.generations} generations, feasible {d.feasible}, mass {d.mass_kg:.3f} kg")
+    t0 = time.perf_counter()
+    res = select_drivetrain(stack, cat, payload, np.random.default_rng(0),
+                            replace(base, objectives="mass,energy"))
+    print(f"NSGA-II mass,energy: {time.perf_counter() - t0:.2f} s, {res.n_evaluations} "
+          f"evaluations, {len(res.pareto)} Pareto designs")
+
+
+if __name__ == "__main__":
+    main()

@@ -21,6 +21,8 @@ import re
 from dataclasses import dataclass, field
 from typing import Mapping, Union
 
+import numpy as np
+
 from .errors import ConfigError
 
 Entry = Union[float, str]
@@ -76,6 +78,36 @@ def parse_angle(text: str) -> float | None:
     return sign * factor * math.pi / divisor
 
 
+def value_of(entry: Entry, rho: Mapping[str, float]) -> float:
+    """The numeric value of an entry; a joint-variable marker counts as 0."""
+    if isinstance(entry, str):
+        return 0.0 if is_joint_marker(entry) else float(rho[entry])
+    return float(entry)
+
+
+def rot_x(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _h(rot=None, p=(0.0, 0.0, 0.0)) -> np.ndarray:
+    m = np.eye(4)
+    if rot is not None:
+        m[:3, :3] = rot
+    m[:3, 3] = p
+    return m
+
+
 @dataclass(frozen=True)
 class Joint:
     """One joint and the link after it, in Khalil-Kleinfinger MDH."""
@@ -108,6 +140,13 @@ class Joint:
     def entries(self) -> dict[str, Entry]:
         return {key: getattr(self, key) for key in MDH_KEYS}
 
+    def constant_transform(self, rho: Mapping[str, float]) -> np.ndarray:
+        """4 x 4 transform of frame i in frame i-1 at q_i = 0 (offset included), numeric."""
+        e = {k: value_of(v, rho) for k, v in self.entries().items()}
+        e["theta" if self.type is JointType.R else "d"] += e["offset"]
+        return (_h(rot_z(e["beta"])) @ _h(p=(0, 0, e["b"])) @ _h(rot_x(e["alpha"]))
+                @ _h(p=(e["a"], 0, 0)) @ _h(rot_z(e["theta"])) @ _h(p=(0, 0, e["d"])))
+
 
 @dataclass(frozen=True)
 class Placement:
@@ -126,6 +165,11 @@ class Placement:
 
     def entries(self) -> dict[str, Entry]:
         return {key: getattr(self, key) for key in PLACEMENT_KEYS}
+
+    def matrix(self, rho: Mapping[str, float] | None = None) -> np.ndarray:
+        """4 x 4 homogeneous transform, numeric (free entries from `rho`)."""
+        e = {k: value_of(v, rho or {}) for k, v in self.entries().items()}
+        return _h(rot_z(e["yaw"]) @ rot_y(e["pitch"]) @ rot_x(e["roll"]), (e["x"], e["y"], e["z"]))
 
 
 @dataclass(frozen=True)

@@ -9,59 +9,10 @@ placement (the Pinocchio universe is the world frame) and gravity is given in th
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from .chain import Chain, Entry, JointType, is_joint_marker
+from .chain import Chain, JointType
 from .symbolic.inertia import delta_to_barycentric
-
-
-def _value(entry: Entry, rho: dict[str, float]) -> float:
-    if isinstance(entry, str):
-        return 0.0 if is_joint_marker(entry) else rho[entry]
-    return float(entry)
-
-
-def _rz(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-
-
-def _rx(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def _ry(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]])
-
-
-def _placement_matrix(pl, rho) -> np.ndarray:
-    e = {k: _value(v, rho) for k, v in pl.entries().items()}
-    t = np.eye(4)
-    t[:3, :3] = _rz(e["yaw"]) @ _ry(e["pitch"]) @ _rx(e["roll"])
-    t[:3, 3] = [e["x"], e["y"], e["z"]]
-    return t
-
-
-def _joint_matrix(joint, rho) -> np.ndarray:
-    e = {k: _value(v, rho) for k, v in joint.entries().items()}
-    theta, d = e["theta"], e["d"]
-    if joint.type is JointType.R:
-        theta += e["offset"]
-    else:
-        d += e["offset"]
-
-    def h(rot=np.eye(3), p=(0.0, 0.0, 0.0)):
-        m = np.eye(4)
-        m[:3, :3] = rot
-        m[:3, 3] = p
-        return m
-
-    return (h(_rz(e["beta"])) @ h(p=(0, 0, e["b"])) @ h(_rx(e["alpha"])) @ h(p=(e["a"], 0, 0))
-            @ h(_rz(theta)) @ h(p=(0, 0, d)))
 
 
 def pinocchio_model(chain: Chain, rho, delta=None, gravity=(0.0, 0.0, -9.81)):
@@ -77,9 +28,9 @@ def pinocchio_model(chain: Chain, rho, delta=None, gravity=(0.0, 0.0, -9.81)):
     model.gravity = pin.Motion(np.asarray(gravity, dtype=float), np.zeros(3))
     parent = 0
     for i, joint in enumerate(chain.joints):
-        t = _joint_matrix(joint, values)
+        t = joint.constant_transform(values)
         if i == 0:
-            t = _placement_matrix(chain.base, values) @ t
+            t = chain.base.matrix(values) @ t
         placement = pin.SE3(t[:3, :3], t[:3, 3])
         jm = pin.JointModelRZ() if joint.type is JointType.R else pin.JointModelPZ()
         parent = model.addJoint(parent, jm, placement, f"joint{i + 1}")
@@ -89,7 +40,7 @@ def pinocchio_model(chain: Chain, rho, delta=None, gravity=(0.0, 0.0, -9.81)):
             m, c, ic = delta_to_barycentric(np.asarray(delta)[10 * i:10 * i + 10])
             inertia = pin.Inertia(m, c, ic)
         model.appendBodyToJoint(parent, inertia, pin.SE3.Identity())
-    ee = _placement_matrix(chain.ee, values)
+    ee = chain.ee.matrix(values)
     frame = model.addFrame(pin.Frame("ee", parent, pin.SE3(ee[:3, :3], ee[:3, 3]),
                                      pin.FrameType.OP_FRAME))
     return model, frame

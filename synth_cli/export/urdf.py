@@ -15,7 +15,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from ..chain import Joint, JointType, is_joint_marker
+from ..chain import JointType
 from ..results.record import StructureResult
 from ..results.robot import joints_of, rpy
 from ..symbolic.inertia import delta_to_barycentric
@@ -26,40 +26,6 @@ NS = "https://github.com/synth/urdf"
 def _origin(parent: ET.Element, t: np.ndarray) -> None:
     ET.SubElement(parent, "origin", xyz=" ".join(f"{v:.17g}" for v in t[:3, 3]),
                   rpy=" ".join(f"{v:.17g}" for v in rpy(t[:3, :3])))
-
-
-def _h(rot=None, p=(0.0, 0.0, 0.0)) -> np.ndarray:
-    m = np.eye(4)
-    if rot is not None:
-        m[:3, :3] = rot
-    m[:3, 3] = p
-    return m
-
-
-def _rz(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-
-
-def _rx(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def joint_origin(joint: Joint, rho: dict[str, float]) -> np.ndarray:
-    """The constant part of the MDH transform of one joint (offset included)."""
-    def v(x):
-        if isinstance(x, str):
-            return 0.0 if is_joint_marker(x) else rho[x]
-        return float(x)
-
-    theta, d = v(joint.theta), v(joint.d)
-    if joint.type is JointType.R:
-        theta += v(joint.offset)
-    else:
-        d += v(joint.offset)
-    return (_h(_rz(v(joint.beta))) @ _h(p=(0, 0, v(joint.b))) @ _h(_rx(v(joint.alpha)))
-            @ _h(p=(v(joint.a), 0, 0)) @ _h(_rz(theta)) @ _h(p=(0, 0, d)))
 
 
 def _inertial(link: ET.Element, delta_i: np.ndarray) -> None:
@@ -96,7 +62,7 @@ def to_urdf(result: StructureResult, joint_limits=None) -> str:
         el = ET.SubElement(robot, "joint", name=f"joint{i + 1}", type=kind)
         ET.SubElement(el, "parent", link=parent)
         ET.SubElement(el, "child", link=f"link{i + 1}")
-        _origin(el, joint_origin(joint, rho))
+        _origin(el, joint.constant_transform(rho))
         ET.SubElement(el, "axis", xyz="0 0 1")
         lo, hi, effort, vel = (joint_limits[i] if joint_limits is not None else
                                ((-math.pi, math.pi, 1e6, 1e3) if kind == "revolute"

@@ -1,0 +1,184 @@
+"""One structure through loops 2 and 3: the job a worker runs.
+
+    loop 2 (IPOPT) -> K kinematic candidates
+    for each candidate: regressor stack (cached) -> loop 3 (GA) -> best drive train and tubes
+    update loop 2's nominal link model with the selected drives and tubes; repeat (at most
+    MAX_ROUNDS rounds) until the selection no longer changes
+
+Never raises: every failure becomes a StructureResult with status and reason.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import time
+import traceback
+import zlib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..errors import SynthError
+from ..results import Status, StructureResult
+
+log = logging.getLogger(__name__)
+
+MAX_ROUNDS = 3
+
+
+def structure_seed(seed: int, name: str) -> np.random.SeedSequence:
+    """The seed of one structure: independent of the executor and of the worker count."""
+    return np.random.SeedSequence([int(seed), zlib.crc32(name.encode())])
+
+
+@dataclass
+class _Best:
+    candidate: object
+    stack: object
+    problem: object
+    design: object
+
+
+def _catalogs(task):
+    from ..catalog import load_catalogs, load_gears, load_linear_drives, load_motors, load_tubes
+    from ..catalog.schema import Catalogs
+
+    default = load_catalogs()
+    c = task.catalogs
+    return Catalogs(motors=load_motors(c.motors) if c.motors else default.motors,
+                    gears=load_gears(c.gears) if c.gears else default.gears,
+                    linear_drives=(load_linear_drives(c.linear_drives) if c.linear_drives
+                                   else default.linear_drives),
+                    tubes=load_tubes(c.tubes) if c.tubes else default.tubes)
+
+
+def _payload(task):
+    from ..selection import Payload
+
+    p = task.payload
+    i = np.asarray(p.inertia_kgm2, dtype=float)
+    return Payload(p.mass_kg, tuple(p.com_m),
+                   (i[0, 0], i[0, 1], i[0, 2], i[1, 1], i[1, 2], i[2, 2]))
+
+
+def _margins(design, n: int) -> dict[str, np.ndarray]:
+    """constraint value/limit - 1 per (kind, joint) -> margins[kind][joint] = 1 - used/limit."""
+    out: dict[str, np.ndarray] = {}
+    for name, value in design.constraints:
+        m = re.fullmatch(r"(.*?)(\d+)", name)
+        kind, index = (m.group(1), int(m.group(2)) - 1) if m else (name, 0)
+        out.setdefault(kind, np.full(n, np.nan))[index] = -value
+    return out
+
+
+def _nominal_links(design, space, links_cls):
+    """Loop 2's nominal model from a selected design: mean drive mass, mean tube density."""
+    x = np.asarray([design.genome])
+    drives = space.drive_properties(x)
+    tubes = space.tube_properties(x) if space.tube_links else None
+    joint_mass = float(np.mean(drives["mass"][1:])) if space.n > 1 else 0.0
+    if tubes is not None and "mass" in tubes:
+        lengths = np.array([space.geometry.tube_length(i) for i in space.tube_links])
+        lam = float(np.sum(tubes["mass"][:, 0]) / max(np.sum(lengths), 1e-9))
+    else:
+        lam = links_cls().mass_per_length_kg_m
+    return links_cls(mass_per_length_kg_m=lam, joint_mass_kg=joint_mass)
+
+
+def run_structure(spec) -> StructureResult:
+    """The job of one structure (spec: pipeline.run.JobSpec)."""
+    try:
+        return _run(spec)
+    except SynthError as exc:
+        return StructureResult(spec.structure, Status.FAILED, message=str(exc))
+    except Exception as exc:  # noqa: BLE001 - a failing structure must not stop the batch
+        log.debug("structure %s failed:\n%s", spec.structure, traceback.format_exc())
+        return StructureResult(spec.structure, Status.FAILED,
+                               message=f"{type(exc).__name__}: {exc}")
+
+
+def _run(spec) -> StructureResult:
+    from ..kinematics import NominalLinks, synthesize
+    from ..regressors import regressor_stack
+    from ..selection import SelectionSettings, design_problem, select_drivetrain
+    from ..structures import get_structure
+    from ..task import build_trajectory, parse_task
+
+    timings: dict[str, float] = {}
+
+    def timed(stage, fn, *a, **k):
+        t0 = time.perf_counter()
+        try:
+            return fn(*a, **k)
+        finally:
+            timings[stage] = timings.get(stage, 0.0) + time.perf_counter() - t0
+
+    task = parse_task(yaml.safe_load(spec.task_text), Path(spec.task_path))
+    structure = get_structure(spec.structure)
+    rng_kin, rng_sel = (np.random.default_rng(s)
+                        for s in structure_seed(spec.seed, structure.name).spawn(2))
+    traj = timed("trajectory", build_trajectory, task)
+    catalogs, payload = _catalogs(task), _payload(task)
+    settings = SelectionSettings()
+    gravity = np.asarray(task.gravity_m_s2, dtype=float)
+    cache = spec.cache if spec.cache else None
+    links = NominalLinks()
+    selection, best, kin = None, None, None
+    rounds = 0
+    for rounds in range(1, MAX_ROUNDS + 1):
+        kin = timed("loop2", synthesize, structure, task, rng_kin, trajectory=traj, links=links)
+        if not kin.feasible:
+            if best is None:
+                return StructureResult(structure.name, Status.INFEASIBLE,
+                                       message=f"loop 2: {kin.reason}",
+                                       structure=structure.to_json(), timings_s=timings)
+            break  # keep the previous round's design
+        round_best = None
+        for cand in kin.candidates:
+            stack = timed("regressors", regressor_stack, cand.chain, cand.rho_vector, cand.q,
+                          cand.qd, cand.qdd, gravity, cand.t_s, cache=cache)
+            design = timed("loop3", select_drivetrain, stack, catalogs, payload, rng_sel,
+                           settings)
+            if design.feasible and (round_best is None or
+                                    design.best.mass_kg < round_best.design.best.mass_kg):
+                problem = design_problem(stack, catalogs, payload, settings)
+                round_best = _Best(cand, stack, problem, design)
+        if round_best is None:
+            if best is None:
+                return StructureResult(structure.name, Status.INFEASIBLE,
+                                       message=f"loop 3: no feasible drive train for any of "
+                                               f"{len(kin.candidates)} kinematic candidates",
+                                       structure=structure.to_json(), timings_s=timings)
+            break
+        best = round_best
+        new_selection = (best.design.best.motors, best.design.best.transmissions,
+                         best.design.best.tubes)
+        if new_selection == selection:
+            break
+        selection = new_selection
+        links = _nominal_links(best.design.best, best.problem.space, NominalLinks)
+    return _result(structure, best, timings, rounds)
+
+
+def _result(structure, best: _Best, timings, rounds) -> StructureResult:
+    design, space, stack, cand = best.design.best, best.problem.space, best.stack, best.candidate
+    x = np.asarray([design.genome])
+    delta = np.asarray(space.delta(x)).reshape(-1)
+    rotor = space.drive_properties(x)["j_reflected"][:, 0]
+    tau = stack.torques(delta) + cand.qdd * rotor
+    objectives = {"mass_kg": design.mass_kg, "loop2_total": cand.objectives.total,
+                  "effort_n2m2": cand.objectives.effort_n2m2, "size_m": cand.objectives.size_m,
+                  "rounds": float(rounds)}
+    if design.energy_j is not None:
+        objectives["energy_j"] = design.energy_j
+    return StructureResult(
+        name=structure.name, status=Status.OK, message="", structure=structure.to_json(),
+        timings_s=timings, objective=float(design.mass_kg), objectives=objectives,
+        rho=cand.rho_vector, rho_names=tuple(k for k, _ in cand.rho),
+        base=np.asarray(cand.base_transform), ee=cand.chain.ee.matrix(dict(cand.chain.nominal)),
+        q=cand.q, qd=cand.qd, qdd=cand.qdd, delta=delta, rotor_inertia_kgm2=rotor,
+        motor=design.motors, gear=design.transmissions, tau=tau,
+        margins=_margins(design, len(structure.joints)))

@@ -118,3 +118,46 @@ def pair_class(sig: Signature, block: int, i, j) -> str:
     a, b = sorted((el.index(i), el.index(j)))
     k = list(combinations(range(len(el)), 2)).index((a, b))
     return sig.blocks[block][1][k]
+
+
+# -- numerical check: is A a special case of B? ------------------------------------------------
+def structure_axes(structure, rho: dict[str, float], q: np.ndarray):
+    """World axis directions (n, 3) and points on the axes (n, 3) of a Structure."""
+    from .kinematics import batch_fk
+    keys = ("beta", "alpha", "theta", "a", "d")
+    vals = {k: np.zeros(len(structure.joints)) for k in keys}
+    for i, j in enumerate(structure.joints):
+        for k in keys:
+            v = getattr(j, k)
+            if isinstance(v, str):
+                v = 0.0 if v.startswith("q") and v[1:].isdigit() else rho[v]
+            vals[k][i] = v
+    rots, poss = batch_fk(structure.types, *(vals[k] for k in keys), np.asarray(q, float))
+    return rots[:, :, 2], poss
+
+
+def special_case_residual(a, b, rng: np.random.Generator, starts: int = 6) -> float:
+    """Smallest residual of fitting B's parameters and joint values to the axis lines of a
+    random member of A (0 when A is a special case of B, up to axis signs and offsets)."""
+    from scipy.optimize import least_squares
+    rho_a = {p: rng.uniform(lo, hi) * 0.8 for p, lo, hi in a.bounds}
+    u_a, p_a = structure_axes(a, rho_a, rng.uniform(-np.pi, np.pi, len(a.joints)))
+    is_r = np.array([t == "R" for t in a.types])
+    names = list(b.free)
+    n = len(b.joints)
+
+    def residual(x):
+        u, p = structure_axes(b, dict(zip(names, x[:len(names)])), x[len(names):])
+        r_dir = np.cross(u, u_a).ravel()
+        r_pos = np.cross(p - p_a, u_a)[is_r].ravel()
+        return np.concatenate([r_dir, r_pos])
+
+    best = np.inf
+    for _ in range(starts):
+        x0 = np.concatenate([[rng.uniform(lo, hi) for _, lo, hi in b.bounds],
+                             rng.uniform(-np.pi, np.pi, n)])
+        sol = least_squares(residual, x0, xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=400)
+        best = min(best, float(np.max(np.abs(sol.fun))))
+        if best < 1e-8:
+            break
+    return best

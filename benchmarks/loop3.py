@@ -72,9 +72,9 @@ def main():
     print("| stress | dtype | threads | chunk | designs/s |")
     print("|---|---|---|---|---|")
     combos = [(s, d, th, c) for s in (False, True) for d in ("float64", "float32")
-              for th in (1, 2) for c in (64, 128, 250)]
+              for th in (1, 2) for c in (64, 128, 256)]
     if args.quick:
-        combos = [(s, d, th, 128) for s in (False, True) for d in ("float64", "float32")
+        combos = [(s, d, th, 256) for s in (False, True) for d in ("float64", "float32")
                   for th in (1, 2)]
     for stress, dtype, threads, chunk in combos:
         st = replace(base, stress=stress, dtype=dtype, threads=threads, chunk=chunk)

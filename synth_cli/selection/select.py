@@ -37,7 +37,7 @@ class Design:
 @dataclass(frozen=True)
 class DesignResult:
     best: Design | None                  # lowest first objective among feasible designs
-    pareto: tuple[Design, ...]           # feasible non-dominated designs (one objective: best)
+    pareto: tuple[Design, ...]           # feasible non-dominated designs (one objective: ties)
     closest: Design                      # least violating design (== best when feasible)
     objectives: tuple[Objective, ...]
     n_evaluations: int
@@ -117,22 +117,23 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
     check = problem if settings.dtype == "float64" else \
         design_problem(stack, catalogs, payload, replace(settings, dtype="float64"), extra_delta)
     upper = problem.space.upper
-    if len(settings.objectives) == 1:
-        res = run_ga(problem.objective_and_violation, upper, rng,
-                     population=settings.population, generations=settings.generations,
-                     stall_generations=settings.stall_generations,
-                     crossover_rate=settings.crossover_rate,
-                     mutation_rate=settings.mutation_rate, callback=callback)
-        X, gens, n_eval, history = res.X, res.generations, res.n_evaluations, res.history
-    else:
+    res = run_ga(problem.objective_and_violation, upper, rng,
+                 population=settings.population, generations=settings.generations,
+                 stall_generations=settings.stall_generations,
+                 crossover_rate=settings.crossover_rate,
+                 mutation_rate=settings.mutation_rate,
+                 callback=callback if len(settings.objectives) == 1 else None)
+    X, gens, n_eval, history = res.X, res.generations, res.n_evaluations, res.history
+    if len(settings.objectives) == 2:
         def evaluate(X):
             e = problem.evaluate(X)
             return e.objectives(settings.objectives), e.G
-        X, _, _, gens, n_eval = run_nsga2(evaluate, upper, rng, population=settings.population,
-                                          generations=settings.generations,
-                                          stall_generations=settings.stall_generations,
-                                          callback=callback)
-        history = ()
+        X2, _, _, gens2, n_eval2 = run_nsga2(evaluate, upper, rng,
+                                             population=settings.population,
+                                             generations=settings.generations,
+                                             stall_generations=settings.stall_generations,
+                                             callback=callback, initial=res.X)
+        X, gens, n_eval = np.vstack([X, X2]), gens + gens2, n_eval + n_eval2
     X = np.unique(X, axis=0)
     e = check.evaluate(X)                       # report in float64
     F = e.objectives(settings.objectives)

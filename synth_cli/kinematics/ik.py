@@ -76,6 +76,14 @@ def pose_errors(problem, p, rot, p_des, rot_des) -> tuple[np.ndarray, np.ndarray
             np.linalg.norm(e[:, nt:], axis=1))
 
 
+def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Batched a^-1 b for (P, n, n) and (P, n); the pseudo-inverse where a is singular."""
+    try:
+        return np.linalg.solve(a, b[:, :, None])[:, :, 0]
+    except np.linalg.LinAlgError:
+        return np.einsum("kij,kj->ki", np.linalg.pinv(a), b)
+
+
 def task_jacobian(problem, jac: np.ndarray) -> np.ndarray:
     return jac[:, problem.rows, :] * problem.row_scale[None, :, None]
 
@@ -94,8 +102,9 @@ def newton(problem, kin: BatchKinematics, q0, rho, p_des, rot_des, iterations: i
         if not active.any():
             break
         js = task_jacobian(problem, jac)
-        jjt = js @ js.transpose(0, 2, 1) + 1e-12 * eye
-        dq = np.einsum("kji,kj->ki", js, np.linalg.solve(jjt, e[:, :, None])[:, :, 0])
+        jjt = js @ js.transpose(0, 2, 1) + 1e-10 * eye
+        dq = np.einsum("kji,kj->ki", js, solve(jjt, e))
+        dq = np.where(np.isfinite(dq), dq, 0.0)
         big = np.abs(dq).max(axis=1, keepdims=True)
         dq *= np.minimum(1.0, MAX_STEP / np.maximum(big, 1e-300))
         q[active] += dq[active]
@@ -109,9 +118,9 @@ def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate):
     _, _, jac = kin.pose_jacobian(q, rho)
     js = task_jacobian(problem, jac)
     scale = problem.row_scale
-    qd = np.linalg.solve(js, (twist[:, problem.rows] * scale)[:, :, None])[:, :, 0]
+    qd = solve(js, twist[:, problem.rows] * scale)
     jdqd = kin.jdot_qd(q, qd, rho)[:, problem.rows] * scale
-    qdd = np.linalg.solve(js, (twist_rate[:, problem.rows] * scale - jdqd)[:, :, None])[:, :, 0]
+    qdd = solve(js, twist_rate[:, problem.rows] * scale - jdqd)
     return qd, qdd, js
 
 

@@ -35,6 +35,7 @@ CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction o
 JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the limits
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
 LENGTH_KEYS = ("a", "b", "d")
+AUTO_EXACT_MAX_JOINTS = 4
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
 
 
@@ -179,25 +180,29 @@ class Loop2Problem:
         mu = sign * det / fro2 ** (n / 2)
         cond_index = fro2 / (det**2) ** (1.0 / n)
         tau = self.model.invdyn(q, qd, qdd, rho, ca.DM(self.task.gravity_m_s2), delta)
-        return ca.vertcat(*eq), ori, mu, ca.sumsqr(tau), ca.sumsqr(qd), cond_index
+        return ca.vertcat(*eq), ori, mu, tau, cond_index
 
     @cached_property
     def nlp(self):
         """(solver, objective-terms function, lbg, ubg) built once."""
         n, m, nr = self.n, self.m, self.chain.n_rho
-        x = ca.SX.sym("x", nr + n + 3 * n * m)
+        x = ca.SX.sym("x", nr + n + 4 * n * m)
         sign = ca.SX.sym("sign")
         rho, centre = x[:nr], x[nr:nr + n]
         pay = self.task.payload
         delta = nominal_delta(self.chain, rho, pay.mass_kg, pay.com_m, pay.inertia_kgm2,
                               self.links)
-        qs, qds, qdds = self.split(x)
+        qs, qds, qdds, taus = self.split(x)
         eqs, oris, mus, steps, windows = [], [], [], [], []
-        effort = velocity = cond = 0
+        effort = velocity = cond = lifted = 0
+        w = self.task.objective
         for k in range(m):
-            e, ori, mu, tau2, qd2, ci = self._keypoint_terms(qs[k], qds[k], qdds[k], rho, sign,
-                                                             k, delta)
-            eqs.append(e)
+            e, ori, mu, tau, ci = self._keypoint_terms(qs[k], qds[k], qdds[k], rho, sign, k,
+                                                       delta)
+            # lifted torques: the Hessian of sum tau^2 through tau(q, ...) is twice as large
+            eqs.append(ca.vertcat(e, (taus[k] - tau) / w.effort_reference_nm))
+            tau2, qd2 = ca.sumsqr(tau), ca.sumsqr(qds[k])
+            lifted += ca.sumsqr(taus[k])
             windows.append(qs[k] - centre)
             oris.append(ori)
             mus.append(mu)
@@ -208,10 +213,17 @@ class Loop2Problem:
                              - dt**2 / 12 * (qdds[k - 1] - qdds[k]))
         size = sum(ca.sqrt(rho[self.chain.params.index(p)] ** 2 + SIZE_SMOOTHING_M**2)
                    for p in self.length_params) if self.length_params else ca.SX(0)
-        w = self.task.objective
-        total = (w.effort * effort / (m * n * w.effort_reference_nm**2)
-                 + w.size * size / self.length_m + w.joint_velocity * velocity / (m * n)
-                 + w.condition * (cond / m - 1.0))
+
+        def objective(effort, cond):
+            total = w.size * size / self.length_m
+            if w.effort:
+                total += w.effort * effort / (m * n * w.effort_reference_nm**2)
+            if w.joint_velocity:
+                total += w.joint_velocity * velocity / (m * n)
+            if w.condition:
+                total += w.condition * (cond / m - 1.0)
+            return total
+        total = objective(lifted, cond)
         g = ca.vertcat(*eqs, *oris, *mus, *steps, *windows)
         n_eq = sum(e.numel() for e in eqs)
         ori_lo = 0.0 if self.dof is TaskDoF.GENERAL else -0.5
@@ -224,24 +236,39 @@ class Loop2Problem:
         opts = {"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol,
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False,
-                "ipopt.hessian_approximation": ("exact" if s.hessian is Hessian.EXACT
+                "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         solver = ca.nlpsol(f"loop2_{self.structure.name}", "ipopt",
                            {"x": x, "p": sign, "f": total, "g": g}, opts)
-        terms = ca.Function("terms", [x], [effort, size, velocity, cond / m, total])
+        terms = ca.Function("terms", [x], [effort, size, velocity, cond / m,
+                                           objective(effort, cond)])
         return solver, terms, lbg, ubg
+
+    @property
+    def exact_hessian(self) -> bool:
+        h = self.task.solver.hessian
+        return h is Hessian.EXACT or (h is Hessian.AUTO and self.n <= AUTO_EXACT_MAX_JOINTS)
 
     # -- variable layout -----------------------------------------------------------------
     def split(self, x):
-        """x -> per keypoint lists of q, qd, qdd (unscaled)."""
-        n, nr = self.n, self.chain.n_rho
-        qs, qds, qdds = [], [], []
+        """x -> per keypoint lists of q, qd, qdd, tau (unscaled)."""
+        n, nr, t_ref = self.n, self.chain.n_rho, self.task.objective.effort_reference_nm
+        qs, qds, qdds, taus = [], [], [], []
         for k in range(self.m):
-            o = nr + n + 3 * n * k
+            o = nr + n + 4 * n * k
             qs.append(x[o:o + n])
             qds.append(self.v_ref * x[o + n:o + 2 * n])
             qdds.append(self.a_ref * x[o + 2 * n:o + 3 * n])
-        return qs, qds, qdds
+            taus.append(t_ref * x[o + 3 * n:o + 4 * n])
+        return qs, qds, qdds, taus
+
+    @cached_property
+    def _tau_map(self) -> ca.Function:
+        s, pay = self.model.sym, self.task.payload
+        delta = nominal_delta(self.chain, s.rho, pay.mass_kg, pay.com_m, pay.inertia_kgm2,
+                              self.links)
+        tau = self.model.invdyn(s.q, s.qd, s.qdd, s.rho, ca.DM(self.task.gravity_m_s2), delta)
+        return ca.Function("tau", [s.q, s.qd, s.qdd, s.rho], [tau]).map(self.m)
 
     @property
     def half_range(self) -> np.ndarray:
@@ -249,20 +276,23 @@ class Loop2Problem:
         return (1 - 2 * JOINT_MARGIN) * (self.q_hi - self.q_lo) / 2
 
     def pack(self, rho, centre, q, qd, qdd) -> np.ndarray:
-        blocks = np.concatenate([q, qd / self.v_ref, qdd / self.a_ref], axis=1)
+        """The NLP vector; the lifted torques are computed from the rest."""
+        tau = np.asarray(self._tau_map(q.T, qd.T, qdd.T, np.tile(rho[:, None], (1, self.m)))).T
+        tau = np.where(np.isfinite(tau), tau, 0.0) / self.task.objective.effort_reference_nm
+        blocks = np.concatenate([q, qd / self.v_ref, qdd / self.a_ref, tau], axis=1)
         return np.concatenate([rho, centre, blocks.ravel()])
 
     def unpack(self, x: np.ndarray):
         """x -> rho, window centres c, and q, qd, qdd at the keypoints."""
         n, nr = self.n, self.chain.n_rho
-        blocks = np.asarray(x[nr + n:]).reshape(self.m, 3 * n)
+        blocks = np.asarray(x[nr + n:]).reshape(self.m, 4 * n)
         return (np.asarray(x[:nr]), np.asarray(x[nr:nr + n]), blocks[:, :n],
-                blocks[:, n:2 * n] * self.v_ref, blocks[:, 2 * n:] * self.a_ref)
+                blocks[:, n:2 * n] * self.v_ref, blocks[:, 2 * n:3 * n] * self.a_ref)
 
     def x_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         wide = np.where(self.revolute, 3 * math.pi, 5.0)
         c_hi = np.where(self.revolute, math.pi, 2.0)
-        block_lo = np.concatenate([-wide, np.full(2 * self.n, -np.inf)])
-        block_hi = np.concatenate([wide, np.full(2 * self.n, np.inf)])
+        block_lo = np.concatenate([-wide, np.full(3 * self.n, -np.inf)])
+        block_hi = np.concatenate([wide, np.full(3 * self.n, np.inf)])
         return (np.concatenate([self.rho_lo, -c_hi, np.tile(block_lo, self.m)]),
                 np.concatenate([self.rho_hi, c_hi, np.tile(block_hi, self.m)]))

@@ -33,8 +33,11 @@ def _point(mass, r: ca.SX) -> ca.SX:
     return _delta(mass * (ca.dot(r, r) * ca.SX.eye(3) - r @ r.T), mass * r, mass)
 
 
+SMOOTHING_M = 0.01  # l = sqrt(s.s + eps^2): the mass must stay smooth where a link vanishes
+
+
 def _rod(lam: float, s: ca.SX) -> ca.SX:
-    length = ca.sqrt(ca.dot(s, s) + 1e-12)
+    length = ca.sqrt(ca.dot(s, s) + SMOOTHING_M**2)
     m = lam * length
     return _delta(m / 3 * (ca.dot(s, s) * ca.SX.eye(3) - s @ s.T), m * s / 2, m)
 

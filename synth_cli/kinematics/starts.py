@@ -65,12 +65,8 @@ def _batch(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator
             q = q + qd * dt + 0.5 * qdd * dt**2
         q, err = newton(problem, kin, q, rho, pd, rd, 40 if k == 0 else 8, tol=1e-12)
         with np.errstate(all="ignore"):
-            try:
-                qd, qdd, js = rates(problem, kin, q, rho, np.tile(kp.twist[k], (count, 1)),
-                                    np.tile(kp.twist_rate[k], (count, 1)))
-            except np.linalg.LinAlgError:  # a singular Jacobian somewhere in the batch
-                qd = qdd = np.zeros((count, n))
-                js = np.zeros((count, n, n))
+            qd, qdd, js = rates(problem, kin, q, rho, np.tile(kp.twist[k], (count, 1)),
+                                np.tile(kp.twist_rate[k], (count, 1)))
             det = np.linalg.det(js)
             mu = np.abs(det) / np.maximum((js**2).sum(axis=(1, 2)) / n, 1e-300) ** (n / 2)
         bad = ~np.isfinite(qd).all(axis=1) | ~np.isfinite(qdd).all(axis=1)

@@ -26,6 +26,10 @@ class Profile(enum.Enum):
 
 
 class Hessian(enum.Enum):
+    """IPOPT's Hessian: exact, L-BFGS, or auto (exact up to 4 joints, L-BFGS above: for 6
+    joints the exact Hessian costs more time than it saves iterations)."""
+
+    AUTO = "auto"
     EXACT = "exact"
     LIMITED_MEMORY = "limited-memory"
 
@@ -112,7 +116,7 @@ class SolverSettings:
     max_iter: int = 150
     tol: float = 1e-6
     constr_viol_tol: float = 1e-8
-    hessian: Hessian = Hessian.LIMITED_MEMORY
+    hessian: Hessian = Hessian.AUTO
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,102 @@
+"""Benchmark of loop 2: wall time per structure for the example tasks (not a test).
+
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/loop2.py                 # all three tasks
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/loop2.py --task tasks/handling_3t3r.yaml \
+        --limit 12 --json /tmp/loop2.json
+
+Structures come from `enumerate_structures(dof)` (every 2T1R and 3T1R structure; for 3T3R an
+evenly spaced subset of `--limit`), plus the hand-made reference structures of
+`synth_cli.kinematics.examples`. One process, one structure after the other.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from synth_cli.dof import TaskDoF
+from synth_cli.kinematics import examples, synthesize
+from synth_cli.task import build_trajectory, load_task
+
+ROOT = Path(__file__).resolve().parent.parent
+TASKS = ["tasks/planar_pick_place.yaml", "tasks/scara_pick_place.yaml",
+         "tasks/handling_3t3r.yaml"]
+HAND_MADE = {TaskDoF.PLANAR: examples.planar_rrr, TaskDoF.SCHOENFLIES: examples.scara_rrpr,
+             TaskDoF.GENERAL: examples.industrial_6r}
+
+
+def structures_for(dof: TaskDoF, limit: int | None):
+    found = [HAND_MADE[dof]()]
+    try:
+        from synth_cli.structures import enumerate_structures
+    except ImportError:
+        try:
+            from synth_cli.structures.enumerate import enumerate_structures
+        except ImportError:
+            return found
+    listed = list(enumerate_structures(dof))
+    if limit is not None and limit < len(listed):
+        listed = [listed[int(i)] for i in np.linspace(0, len(listed) - 1, limit)]
+    return found + listed
+
+
+def run_task(path: Path, limit: int | None, names: list[str] | None):
+    task = load_task(path)
+    traj = build_trajectory(task)
+    rows = []
+    for i, structure in enumerate(structures_for(task.dof, limit)):
+        if names and structure.name not in names:
+            continue
+        t0 = time.perf_counter()
+        result = synthesize(structure, task, np.random.default_rng([task.seed, i]),
+                            trajectory=traj)
+        elapsed = time.perf_counter() - t0
+        best = result.candidates[0].objectives if result.candidates else None
+        rows.append({"structure": structure.name, "time_s": elapsed,
+                     "build_s": result.build_time_s, "status": result.status.value,
+                     "converged": sum(s.status.converged for s in result.starts),
+                     "starts": len(result.starts), "candidates": len(result.candidates),
+                     "best_total": best.total if best else None,
+                     "best_effort_n2m2": best.effort_n2m2 if best else None,
+                     "best_size_m": best.size_m if best else None,
+                     "reason": result.reason})
+        r = rows[-1]
+        print(f"  {r['structure']:<14} {r['time_s']:6.2f} s (build {r['build_s']:4.2f})"
+              f"  {r['status']:<10} {r['converged']}/{r['starts']} converged, "
+              f"{r['candidates']} candidates"
+              + (f", best {r['best_total']:.4f}" if best else f": {r['reason']}"), flush=True)
+    times = [r["time_s"] for r in rows]
+    summary = {"task": task.name, "dof": task.dof.value, "structures": len(rows),
+               "feasible": sum(r["status"] == "feasible" for r in rows),
+               "median_s": statistics.median(times), "max_s": max(times),
+               "total_s": sum(times)}
+    print(f"{task.name}: {summary['feasible']}/{summary['structures']} feasible, median "
+          f"{summary['median_s']:.2f} s, max {summary['max_s']:.2f} s, total "
+          f"{summary['total_s']:.1f} s", flush=True)
+    return summary, rows
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task", action="append", help="task file (repeatable)")
+    parser.add_argument("--limit", type=int, default=12,
+                        help="structures per task at most, evenly spaced (default 12)")
+    parser.add_argument("--structure", action="append", help="only these structure names")
+    parser.add_argument("--json", type=Path, help="write the timings here")
+    args = parser.parse_args()
+    out = []
+    for task in args.task or [str(ROOT / t) for t in TASKS]:
+        print(f"== {task}", flush=True)
+        summary, rows = run_task(Path(task), args.limit, args.structure)
+        out.append({"summary": summary, "rows": rows})
+    if args.json:
+        args.json.write_text(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()

@@ -12,8 +12,11 @@ import concurrent.futures as cf
 import logging
 import multiprocessing
 import os
+import tempfile
 import threading
+import zlib
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Callable, Iterator
 
 from ..errors import ConfigError
@@ -54,8 +57,22 @@ class InlineExecutor:
         pass
 
 
+def _tracked(arg):
+    """Runs a job in a worker with a marker file while it runs (to find the culprit of a crash)."""
+    folder, fn, job_arg, key = arg
+    marker = Path(folder) / f"{zlib.crc32(key.encode()):08x}.running"
+    marker.write_text(key)
+    try:
+        return fn(job_arg)
+    finally:
+        marker.unlink(missing_ok=True)
+
+
 class ProcessExecutor:
-    """A process pool; a broken pool (a dead worker) is replaced, unfinished jobs resubmitted."""
+    """A process pool. When a worker dies the pool is replaced: the jobs that were running
+    then (found by their marker files) are rerun one at a time in a pool of their own, so an
+    innocent job that ran beside the culprit is not blamed; the others are resubmitted. A job
+    whose worker dies twice fails alone."""
 
     def __init__(self, workers: int):
         if workers < 1:
@@ -64,45 +81,70 @@ class ProcessExecutor:
         _single_thread_env()
         self._ctx = multiprocessing.get_context("spawn")
 
-    def _pool(self):
-        return cf.ProcessPoolExecutor(self.workers, mp_context=self._ctx,
+    def _pool(self, workers: int):
+        return cf.ProcessPoolExecutor(workers, mp_context=self._ctx,
                                       initializer=_single_thread_env)
 
     def run(self, jobs: list[Job]) -> Iterator[Outcome]:
-        pending = {job.key: job for job in jobs}
+        with tempfile.TemporaryDirectory(prefix="synth-jobs-") as folder:
+            yield from self._run(jobs, Path(folder))
+
+    def _batch(self, jobs: list[Job], workers: int, folder: Path, attempts: dict, done: dict):
+        """Run jobs on one pool until all finish or the pool breaks; returns crashed keys."""
+        pool = self._pool(workers)
+        futures = {}
+        for job in jobs:
+            attempts[job.key] += 1
+            futures[pool.submit(_tracked, (str(folder), job.fn, job.arg, job.key))] = job.key
+        broken = False
+        try:
+            for fut in cf.as_completed(futures):
+                key = futures[fut]
+                try:
+                    done[key] = Outcome(key, fut.result(), attempts=attempts[key])
+                except cf.process.BrokenProcessPool:
+                    broken = True
+                    break
+                except Exception as exc:  # noqa: BLE001 - a bug in one job, not the batch
+                    done[key] = Outcome(key, error=f"{type(exc).__name__}: {exc}",
+                                        attempts=attempts[key])
+                yield done[key]
+        finally:
+            pool.shutdown(wait=not broken, cancel_futures=True)
+        crashed = {p.read_text() for p in folder.glob("*.running")} if broken else set()
+        for p in folder.glob("*.running"):
+            p.unlink(missing_ok=True)
+        for job in jobs:  # jobs that never started in a broken pool did not use an attempt
+            if broken and job.key not in done and job.key not in crashed:
+                attempts[job.key] -= 1
+        return crashed
+
+    def _run(self, jobs: list[Job], folder: Path) -> Iterator[Outcome]:
         attempts = {job.key: 0 for job in jobs}
-        while pending:
-            pool = self._pool()
-            futures = {}
-            for key, job in pending.items():
-                attempts[key] += 1
-                futures[pool.submit(job.fn, job.arg)] = key
-            broken = False
-            try:
-                for fut in cf.as_completed(futures):
-                    key = futures[fut]
-                    try:
-                        value = fut.result()
-                    except cf.process.BrokenProcessPool:
-                        broken = True
-                        break
-                    except Exception as exc:  # noqa: BLE001 - a bug in one job, not the batch
-                        del pending[key]
-                        yield Outcome(key, error=f"{type(exc).__name__}: {exc}",
-                                      attempts=attempts[key])
-                        continue
-                    del pending[key]
-                    yield Outcome(key, value, attempts=attempts[key])
-            finally:
-                pool.shutdown(wait=not broken, cancel_futures=True)
-            if broken:
-                for key in [k for k in pending if attempts[k] >= MAX_ATTEMPTS]:
-                    del pending[key]
-                    yield Outcome(key, error="worker process died twice while running it",
-                                  attempts=attempts[key])
-                if pending:
-                    log.warning("a worker process died; restarting the pool for %d unfinished "
-                                "structures", len(pending))
+        done: dict[str, Outcome] = {}
+        suspects: list[Job] = []
+        pending = list(jobs)
+        while pending or suspects:
+            for job in suspects:  # isolated: a death here is this job's own
+                if attempts[job.key] >= MAX_ATTEMPTS:
+                    done[job.key] = Outcome(job.key, error="worker process died twice while "
+                                            "running it", attempts=attempts[job.key])
+                    yield done[job.key]
+                    continue
+                crashed = yield from self._batch([job], 1, folder, attempts, done)
+                if crashed:
+                    done[job.key] = Outcome(job.key, error="worker process died twice while "
+                                            "running it", attempts=attempts[job.key])
+                    yield done[job.key]
+            suspects = []
+            if not pending:
+                break
+            crashed = yield from self._batch(pending, self.workers, folder, attempts, done)
+            if crashed:
+                log.warning("a worker process died; rerunning %d structures that were running "
+                            "then, one at a time", len(crashed))
+            suspects = [j for j in pending if j.key in crashed]
+            pending = [j for j in pending if j.key not in done and j.key not in crashed]
 
     def close(self) -> None:
         pass

@@ -167,7 +167,13 @@ def _result(structure, best: _Best, timings, rounds) -> StructureResult:
     design, space, stack, cand = best.design.best, best.problem.space, best.stack, best.candidate
     x = np.asarray([design.genome])
     delta = np.asarray(space.delta(x)).reshape(-1)
-    rotor = space.drive_properties(x)["j_reflected"][:, 0]
+    drives = space.drive_properties(x)
+    rotor = drives["j_reflected"][:, 0]
+    ratio = drives["ratio"][:, 0]
+    limits = {"peak_torque": np.minimum(drives["t_peak"][:, 0] * ratio, drives["out_peak"][:, 0]),
+              "rated_torque": np.minimum(drives["t_rated"][:, 0] * ratio,
+                                         drives["out_rated"][:, 0]),
+              "max_speed": np.minimum(drives["w_max"][:, 0], drives["in_w_max"][:, 0]) / ratio}
     tau = stack.torques(delta) + cand.qdd * rotor
     objectives = {"mass_kg": design.mass_kg, "loop2_total": cand.objectives.total,
                   "effort_n2m2": cand.objectives.effort_n2m2, "size_m": cand.objectives.size_m,
@@ -181,4 +187,4 @@ def _result(structure, best: _Best, timings, rounds) -> StructureResult:
         base=np.asarray(cand.base_transform), ee=cand.chain.ee.matrix(dict(cand.chain.nominal)),
         q=cand.q, qd=cand.qd, qdd=cand.qdd, delta=delta, rotor_inertia_kgm2=rotor,
         motor=design.motors, gear=design.transmissions, tau=tau,
-        margins=_margins(design, len(structure.joints)))
+        margins=_margins(design, len(structure.joints)), limits=limits)

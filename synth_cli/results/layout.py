@@ -55,9 +55,10 @@ def checksum(result: StructureResult) -> str:
         if value is not None:
             h.update(path.encode())
             h.update(np.ascontiguousarray(value, dtype=np.float64).tobytes())
-    for key in sorted(result.margins):
-        h.update(key.encode())
-        h.update(np.ascontiguousarray(result.margins[key], dtype=np.float64).tobytes())
+    for prefix, table in (("margins", result.margins), ("limits", result.limits)):
+        for key in sorted(table):
+            h.update(f"{prefix}/{key}".encode())
+            h.update(np.ascontiguousarray(table[key], dtype=np.float64).tobytes())
     return h.hexdigest()
 
 
@@ -83,6 +84,8 @@ def write_structure(group: h5py.Group, r: StructureResult) -> None:
         group.create_dataset("design/objective", data=float(r.objective))
     for key, value in r.margins.items():
         _dataset(group, f"margins/{key}", np.asarray(value, dtype=np.float64))
+    for key, value in r.limits.items():
+        _dataset(group, f"design/limits/{key}", np.asarray(value, dtype=np.float64))
     group.attrs["sha256"] = checksum(r)
 
 
@@ -105,6 +108,8 @@ def read_structure(group: h5py.Group, name: str) -> StructureResult:
         r.gear = tuple(_text(s) for s in group["design/gear"][()])
     if "margins" in group:
         r.margins = {k: group["margins"][k][()] for k in group["margins"]}
+    if "design/limits" in group:
+        r.limits = {k: group["design/limits"][k][()] for k in group["design/limits"]}
     if a.get("sha256") != checksum(r):
         raise ValueError(f"structure {name}: stored checksum does not match its data")
     return r

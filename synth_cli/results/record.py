@@ -22,7 +22,9 @@ class StructureResult:
     ee: 4 x 4 end-effector frame relative to the last link frame;
     q, qd, qdd: N_T x n; delta: 10 n (links, drives, payload); rotor_inertia_kgm2: n (reflected
     to the joint); motor, gear: component names per joint; tau: N_T x n joint torques of the
-    final design; margins: constraint name -> per-joint margin (1 - used/limit, >= 0 feasible).
+    final design; margins: constraint name -> per-joint margin (1 - used/limit, >= 0 feasible);
+    limits: per-joint limits of the selected drives seen at the joint (for plots), e.g.
+    peak_torque (N m or N), rated_torque, max_speed (rad/s or m/s).
     """
 
     name: str
@@ -44,6 +46,7 @@ class StructureResult:
     gear: tuple[str, ...] = ()
     tau: np.ndarray | None = None
     margins: dict[str, np.ndarray] = field(default_factory=dict)
+    limits: dict[str, np.ndarray] = field(default_factory=dict)
     objectives: dict[str, float] = field(default_factory=dict)
     attempts: int = 1
 

@@ -137,7 +137,8 @@ def test_measure_and_linear_fit_on_synthetic_data(protocol):
         return lambda: calls.append(name)
     stats = measure({"a": record("a"), "b": record("b")}, repeats=4, protocol=protocol)
     assert stats["a"].repeats == 4 and stats["a"].min_s <= stats["a"].max_s
-    expected = "ab" + ("aabbbbaa" * 2 if protocol is Protocol.WARM else "abba" * 2)
+    expected = {Protocol.WARM: "ab" + "aabbbbaa" * 2, Protocol.COLD: "ab" + "abba" * 2,
+                Protocol.SEQUENTIAL: "aaaaabbbbb"}[protocol]
     assert "".join(calls) == expected
     assert stats["b"].min_s <= stats["b"].median_s <= stats["b"].max_s
     fixed, slope = linear_fit([1, 2, 5, 10, 100], [2 + 3 * k for k in (1, 2, 5, 10, 100)])

@@ -72,7 +72,21 @@ def _inputs(p: Problem):
     return [p.q, p.qd, p.qdd, k.rho, p.gravity_mps2]
 
 
-class InvDyn:
+class _Method:
+    """bind(deltas) -> timed callable with .result() -> torques (k, N, n)."""
+
+    name = ""
+
+    def bind(self, deltas):
+        raise NotImplementedError
+
+    def torques(self, deltas) -> np.ndarray:
+        run = self.bind(deltas)
+        run()
+        return run.result()
+
+
+class InvDyn(_Method):
     name = "invdyn"
 
     def __init__(self, problem: Problem, variant: str = "delta"):
@@ -104,11 +118,6 @@ class InvDyn:
                     call()
         run.result = lambda: out
         return run
-
-    def torques(self, deltas):
-        run = self.bind(deltas)
-        run()
-        return run.result()
 
 
 class _Stack:
@@ -146,7 +155,7 @@ class _Stack:
         return out
 
 
-class RegMult:
+class RegMult(_Method):
     name = "regmult"
 
     def __init__(self, problem: Problem, layout: StackLayout = StackLayout.JOINT_NONZERO):
@@ -178,13 +187,8 @@ class RegMult:
             run.result = lambda: out.transpose(0, 2, 1)
         return run
 
-    def torques(self, deltas):
-        run = self.bind(deltas)
-        run()
-        return run.result()
 
-
-class RegMultBatched:
+class RegMultBatched(_Method):
     """Sample-blocked: the stack is computed block by block (`block_bytes` of stack and output
     per block, so both stay in the L2 cache) and each block is multiplied at once; the whole
     stack is still computed exactly once and kept."""
@@ -239,13 +243,8 @@ class RegMultBatched:
         run.block = block
         return run
 
-    def torques(self, deltas):
-        run = self.bind(deltas)
-        run()
-        return run.result()
 
-
-class Pinocchio:
+class Pinocchio(_Method):
     name = "pinocchio"
 
     def __init__(self, problem: Problem):
@@ -264,11 +263,6 @@ class Pinocchio:
                 self.chain.rnea_loop(*self.rows, out[j])
         run.result = lambda: out
         return run
-
-    def torques(self, deltas):
-        run = self.bind(deltas)
-        run()
-        return run.result()
 
 
 def relative_deviation(a, ref) -> float:

@@ -4,8 +4,11 @@ Every repeat runs all methods, the order rotated, so drift of a shared, noisy ma
 method alike. Two protocols for the cache state a timed call starts from:
 `WARM` (default): each timed call directly follows an untimed call of the same method, as in
 loop 3, which repeats one method on its own data (the paper's timing loops do the same);
-`COLD`: each timed call follows another method's call, whose buffers fill the caches; this
-penalizes the cache-resident regressor stack (about 20 % for regmult_batched, LWR, N_T = 1000).
+`COLD`: each timed call follows another method's call, whose buffers fill the caches.
+`SEQUENTIAL` is not interleaved: each method's repeats run back to back (like timing loops in
+the paper's Matlab study); fastest for the short BLAS-bound calls on this virtual machine (a
+1 ms product following 14 ms of other work, or of sleep, takes about 30 % longer than one
+following itself), but drift of the shared machine then hits methods unequally.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import numpy as np
 class Protocol(enum.Enum):
     WARM = "warm"
     COLD = "cold"
+    SEQUENTIAL = "sequential"
 
 
 @dataclass(frozen=True)
@@ -44,7 +48,9 @@ def measure(runs: Mapping[str, Callable[[], None]], repeats: int,
     names = list(runs)
     names = names[rotate % len(names):] + names[:rotate % len(names)]
     order = [(name, False) for name in names]  # warm-up: page faults of fresh buffers
-    for r in range(repeats):
+    if protocol is Protocol.SEQUENTIAL:
+        order = [(name, timed) for name in names for timed in [False] + [True] * repeats]
+    for r in range(repeats if protocol is not Protocol.SEQUENTIAL else 0):
         for i in range(len(names)):
             name = names[(i + r) % len(names)]
             if protocol is Protocol.WARM:

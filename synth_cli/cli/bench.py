@@ -37,9 +37,10 @@ def _ints(option: str, text: str | None) -> tuple[int, ...] | None:
               help="Seed of the trajectories and deltas.")
 @click.option("--layout", type=click.Choice(["nonzero", "dense"]), default="nonzero",
               show_default=True, help="Regressor stack: per-joint non-zero columns, or dense.")
-@click.option("--protocol", type=click.Choice(["warm", "cold"]), default="warm",
-              show_default=True, help="Each timed call after an untimed call of the same "
-              "method (warm caches) or after another method's call (cold).")
+@click.option("--protocol", type=click.Choice(["warm", "cold", "sequential"]), default="warm",
+              show_default=True, help="Interleaved, each timed call after an untimed call of "
+              "the same method (warm) or after another method's call (cold); or each method's "
+              "repeats back to back (sequential).")
 @click.option("--ratio-robot", default="lwr", show_default=True,
               help="Robot of the right panel ('none' to skip it).")
 @click.option("--ratio-samples", default=None,

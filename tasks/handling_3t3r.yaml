@@ -23,3 +23,8 @@ conditioning: {max_condition: 50, characteristic_length_m: 0.5}
 objective: {effort: 1.0, size: 0.1, joint_velocity: 0.0, condition: 0.0, effort_reference_nm: 10}
 solver: {starts: 8, candidates: 3, keypoints: 20, max_iter: 150, tol: 1.0e-6}
 seed: 1
+catalogs:
+  motors: ../catalogs/motors.yaml
+  gears: ../catalogs/gears.yaml
+  linear_drives: ../catalogs/linear_drives.yaml
+  tubes: ../catalogs/tubes.yaml

@@ -112,11 +112,20 @@ def plot_sketch(reader: ResultsReader, name: str, out: Path, poses: int = 8) -> 
     ax = fig.add_subplot(projection="3d")
     p = reader.trajectory["position"]
     ax.plot(p[:, 0], p[:, 1], p[:, 2], color="tab:orange", lw=2, label="trajectory")
+    every = [p]
     for k in np.linspace(0, len(r.q) - 1, poses).astype(int):
         frames, t_ee = (np.array(x) for x in fk(r.q[k], rho))
         pts = np.array([frames[:3, 4 * i + 3] for i in range(frames.shape[1] // 4)]
                        + [t_ee[:3, 3]])
         ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-o", ms=3, color="tab:blue", alpha=0.5)
+        every.append(pts)
+    allpts = np.vstack(every)
+    centre = (allpts.max(axis=0) + allpts.min(axis=0)) / 2
+    half = max(0.05, float((allpts.max(axis=0) - allpts.min(axis=0)).max()) / 2)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1))
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")

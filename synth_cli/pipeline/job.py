@@ -15,7 +15,7 @@ import re
 import time
 import traceback
 import zlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -182,6 +182,7 @@ def _result(structure, best: _Best, timings, rounds) -> StructureResult:
         objectives["energy_j"] = design.energy_j
     return StructureResult(
         name=structure.name, status=Status.OK, message="", structure=structure.to_json(),
+        chain=replace(structure, joints=cand.chain.joints).to_json(),
         timings_s=timings, objective=float(design.mass_kg), objectives=objectives,
         rho=cand.rho_vector, rho_names=tuple(k for k, _ in cand.rho),
         base=np.asarray(cand.base_transform), ee=cand.chain.ee.matrix(dict(cand.chain.nominal)),

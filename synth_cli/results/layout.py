@@ -47,7 +47,7 @@ def _dataset(group: h5py.Group, path: str, data) -> None:
 def checksum(result: StructureResult) -> str:
     """sha256 over the arrays and the scalar fields, stored as an attribute and re-checked."""
     h = hashlib.sha256()
-    h.update(json.dumps([result.name, result.status.value, result.message,
+    h.update(json.dumps([result.name, result.status.value, result.message, result.chain,
                          repr(float(result.objective)), list(result.motor), list(result.gear),
                          list(result.rho_names)]).encode())
     for path, attr in _ARRAYS.items():
@@ -66,6 +66,7 @@ def write_structure(group: h5py.Group, r: StructureResult) -> None:
     group.attrs["status"] = r.status.value
     group.attrs["message"] = r.message
     group.attrs["structure"] = json.dumps(r.structure)
+    group.attrs["chain"] = json.dumps(r.chain)
     group.attrs["objective"] = float(r.objective)
     group.attrs["objectives"] = json.dumps({k: float(v) for k, v in r.objectives.items()})
     group.attrs["attempts"] = int(r.attempts)
@@ -93,7 +94,8 @@ def read_structure(group: h5py.Group, name: str) -> StructureResult:
     """Read one structure group; raises ValueError when its checksum does not match."""
     a = group.attrs
     r = StructureResult(name=name, status=Status(a["status"]), message=str(a["message"]),
-                        structure=json.loads(a["structure"]), objective=float(a["objective"]),
+                        structure=json.loads(a["structure"]),
+                        chain=json.loads(a.get("chain", "{}")), objective=float(a["objective"]),
                         objectives=json.loads(a.get("objectives", "{}")),
                         attempts=int(a.get("attempts", 1)))
     r.timings_s = {k[5:-2]: float(v) for k, v in a.items()

@@ -18,6 +18,8 @@ class Status(enum.Enum):
 class StructureResult:
     """Everything stored for one structure. Arrays are None when the stage was not reached.
 
+    structure: the structure record (JSON form); chain: the optimized chain's joints in the
+    same form (loop 2 may set joint offsets, e.g. to centre the joint ranges);
     rho / rho_names: kinematic parameters; base: 4 x 4 base placement in the world frame;
     ee: 4 x 4 end-effector frame relative to the last link frame;
     q, qd, qdd: N_T x n; delta: 10 n (links, drives, payload); rotor_inertia_kgm2: n (reflected
@@ -31,6 +33,7 @@ class StructureResult:
     status: Status
     message: str = ""
     structure: dict = field(default_factory=dict)
+    chain: dict = field(default_factory=dict)
     timings_s: dict[str, float] = field(default_factory=dict)
     objective: float = float("inf")
     rho: np.ndarray | None = None

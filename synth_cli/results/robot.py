@@ -27,8 +27,9 @@ def placement_of(t: np.ndarray | None) -> Placement:
 
 
 def joints_of(result: StructureResult) -> tuple[Joint, ...]:
-    return tuple(Joint(j["type"], **{k: j[k] for k in MDH_KEYS})
-                 for j in result.structure["joints"])
+    """The optimized chain's joints (the structure's, when no chain was stored)."""
+    joints = (result.chain or result.structure)["joints"]
+    return tuple(Joint(j["type"], **{k: j[k] for k in MDH_KEYS}) for j in joints)
 
 
 def chain_of(result: StructureResult) -> tuple[Chain, np.ndarray]:

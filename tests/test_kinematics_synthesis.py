@@ -137,8 +137,10 @@ def test_forward_kinematics_of_q_reproduces_the_trajectory(solved, key):
         assert np.abs(pos[:, :nt] - traj.position_m[:, :nt]).max() < 1e-8
         if task.dof is TaskDoF.GENERAL:
             assert np.abs(rot - traj.rotation).max() < 1e-8
-        else:  # the yaw: x axes agree in the horizontal plane
-            assert np.abs(rot[:, :2, 0] - traj.rotation[:, :2, 0]).max() < 1e-8
+        else:  # only the yaw is prescribed: the rotation relative to the start agrees
+            rel = rot @ rot[0].T
+            rel_des = traj.rotation @ traj.rotation[0].T
+            assert np.abs(rel - rel_des).max() < 1e-8
         # joint limits in the candidate's own chain, conditioning along all samples
         for j, joint in enumerate(cand.chain.joints):
             lo, hi = (task.joint_limits.revolute_rad if joint.type.value == "R"

@@ -32,9 +32,13 @@ def _run(task_file: str, names: list[str] | None, limit: int | None = None):
 def _fk_ok(task, traj, cand) -> bool:
     fk = build_model(cand.chain).fk.map(traj.n)
     _, t_ee = fk(cand.q.T, np.tile(cand.rho_vector[:, None], (1, traj.n)))
-    pos = np.asarray(t_ee).reshape(4, traj.n, 4).transpose(1, 0, 2)[:, :3, 3]
+    t_ee = np.asarray(t_ee).reshape(4, traj.n, 4).transpose(1, 0, 2)
+    pos, rot = t_ee[:, :3, 3], t_ee[:, :3, :3]
     nt = task.dof.n_translations
-    return np.abs(pos[:, :nt] - traj.position_m[:, :nt]).max() < 1e-8
+    # only the yaw is prescribed for 2T1R/3T1R: compare the rotation relative to the start
+    rel, rel_des = rot @ rot[0].T, traj.rotation @ traj.rotation[0].T
+    return (np.abs(pos[:, :nt] - traj.position_m[:, :nt]).max() < 1e-8
+            and np.abs(rel - rel_des).max() < 1e-8)
 
 
 def test_scara_task_feasible_for_several_enumerated_structures():
@@ -44,6 +48,14 @@ def test_scara_task_feasible_for_several_enumerated_structures():
     assert len(results) >= 3 and len(feasible) >= 3, [(r.structure, r.reason) for r in results]
     for r in feasible:
         assert _fk_ok(task, traj, r.candidates[0])
+
+
+def test_planar_task_with_prismatic_last_joints():
+    """S3RPP1's last frame has a vertical x axis: the yaw must come from a horizontal axis."""
+    task, traj, results = _run("planar_pick_place.yaml", ["S3RPP1", "S3RRR1"])
+    assert [r.feasible for r in results] == [True, True], [r.reason for r in results]
+    for r in results:
+        assert all(_fk_ok(task, traj, c) for c in r.candidates)
 
 
 @pytest.mark.slow

@@ -49,7 +49,8 @@ class BatchKinematics:
 
 def task_error(problem, p, rot, p_des, rot_des) -> np.ndarray:
     """(P, n): desired minus actual in the task rows, translational rows / L, rotation as a
-    world-frame rotation vector (3T3R) or yaw angle (2T1R, 3T1R)."""
+    world-frame rotation vector (3T3R) or the heading angle about z (2T1R, 3T1R: the
+    end-effector's horizontal `heading_axis` against the desired x axis)."""
     nt = problem.n_trans
     e_p = (p_des - p)[:, :nt] / problem.length_m
     if problem.dof is TaskDoF.GENERAL:
@@ -62,7 +63,7 @@ def task_error(problem, p, rot, p_des, rot_des) -> np.ndarray:
         factor = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 1.0)
         e_r = w * factor[:, None]
     else:
-        x, xd = rot[:, :, 0], rot_des[:, :, 0]
+        x, xd = rot @ problem.heading_axis, rot_des[:, :, 0]
         e_r = np.arctan2(x[:, 0] * xd[:, 1] - x[:, 1] * xd[:, 0],
                          np.einsum("ij,ij->i", x, xd))[:, None]
     return np.hstack([e_p, e_r])

@@ -150,6 +150,20 @@ class Loop2Problem:
     def jdq(self) -> ca.Function:
         return self.model.jdot_qd
 
+    @cached_property
+    def heading_axis(self) -> np.ndarray:
+        """2T1R/3T1R: a unit vector fixed in the end-effector frame that stays horizontal (the
+        world vertical is constant in that frame for these structures); its angle about z is
+        the yaw compared with the task's. The frame's x axis when it is horizontal."""
+        rho = (self.rho_lo + self.rho_hi) / 2
+        _, r9, _ = self.kin(np.zeros(self.n), rho)
+        up = np.asarray(r9).reshape(3, 3, order="F").T @ np.array([0.0, 0.0, 1.0])
+        for axis in np.eye(3):
+            h = axis - (axis @ up) * up
+            if np.linalg.norm(h) > 0.5:
+                return h / np.linalg.norm(h)
+        raise AssertionError("unreachable: two unit axes cannot both be near vertical")
+
     # -- NLP -----------------------------------------------------------------------------
     def _keypoint_terms(self, q, qd, qdd, rho, sign, k, delta):
         kp, rows, nt = self.kp, self.rows, self.n_trans
@@ -164,7 +178,7 @@ class Loop2Problem:
                                  re[1, 0] - re[0, 1]) / (1 + tr))
             ori = tr  # >= 0
         else:
-            x, xd = rot[:, 0], rd[:, 0]
+            x, xd = rot @ ca.DM(self.heading_axis), rd[:, 0]
             c = ca.dot(x, xd)
             eq.append((xd[0] * x[1] - xd[1] * x[0]) / (1 + c))
             ori = c  # >= -1/2

@@ -21,7 +21,7 @@ from ..errors import ConfigError
 from .dofcheck import DofStatus, check_templates
 from .equivalence import Signature, signatures
 from .kinematics import FREE, Spec
-from .naming import assign_names, order_key
+from .naming import assign_names, committed_source, order_key
 from .record import Structure
 from .rules import candidates, rules_ok, sequences
 
@@ -112,18 +112,30 @@ def _merged(rows, dof: TaskDoF) -> list:
     return out
 
 
+def structures_named(dof: TaskDoF, source) -> tuple[Structure, ...]:
+    """Every enumerated structure (rank-deficient included), named from `source`
+    (signature -> name; see naming.py)."""
+    rows = _enumerate(dof)
+    names = assign_names(rows, source)
+    return tuple(make_structure(n, dof, r[1], r[3]) for n, r in zip(names, rows))
+
+
 @lru_cache(maxsize=None)
 def _structures(dof: TaskDoF) -> tuple[Structure, ...]:
-    rows = _enumerate(dof)
-    names = assign_names(dof, [(r[0], r[1], r[3]) for r in rows])
-    return tuple(make_structure(n, dof, r[1], r[3]) for n, r in zip(names, rows))
+    """Named from the committed lists in structures/ (written by the generator)."""
+    return structures_named(dof, committed_source(dof))
 
 
 def enumerate_structures(dof: TaskDoF, merge_base_twins: bool = False,
                          include_rank_deficient: bool = False) -> tuple[Structure, ...]:
     """Every structure for the task, in sequence order (the same order as the generated lists)."""
     dof = dof if isinstance(dof, TaskDoF) else TaskDoF.parse(dof)
-    everything = _structures(dof)
+    return select(_structures(dof), dof, merge_base_twins, include_rank_deficient)
+
+
+def select(everything: tuple[Structure, ...], dof: TaskDoF, merge_base_twins: bool = False,
+           include_rank_deficient: bool = False) -> tuple[Structure, ...]:
+    """The subset of `structures_named(dof, ...)` that `enumerate_structures` returns."""
     rows = _enumerate(dof)
     keep = list(zip(everything, rows))
     if merge_base_twins:

@@ -6,7 +6,6 @@ import json
 import math
 from pathlib import Path
 
-from ..dof import TaskDoF
 from .record import Structure
 
 DATA_DIR = Path(__file__).resolve().parents[2] / "structures"
@@ -40,7 +39,6 @@ def table_lines(found: tuple[Structure, ...]) -> list[str]:
     return lines
 
 
-def json_text(dof: TaskDoF) -> str:
-    """Exactly what `synth structures DOF --format json` prints (plus newline)."""
-    from .enumerate import enumerate_structures
-    return json.dumps([s.to_json() for s in enumerate_structures(dof)], indent=1) + "\n"
+def json_text(found: tuple[Structure, ...]) -> str:
+    """Exactly what `synth structures DOF --format json` prints for these (plus newline)."""
+    return json.dumps([s.to_json() for s in found], indent=1) + "\n"

@@ -125,9 +125,65 @@ def general_ok(sig: Signature) -> bool:
         elif b == last and _cartesian_tail(sig):
             if not _cartesian_ok(sig):
                 return False
-        elif not (_all_fixed(sig, b) and _prismatic_orthogonal(sig, b)):
+        elif not _fixed_block_ok(sig, b, family_axis(sig, b)):
             return False
     return True
+
+
+def family_axis(sig: Signature, b: int) -> int | None:
+    """Revolute axis about which a perpendicular block may hold a family (README: families):
+    the first '|' block about its first axis when no '~' precedes it, the second '|' block
+    about its last axis; None elsewhere."""
+    rel = relations(sig)
+    if b == 0 or b > len(rel) or rel[b - 1] != "|":
+        return None
+    rs = _r_index(sig)
+    nth = rel[:b].count("|")
+    if nth == 1 and "~" not in rel:
+        return rs[b - 1]
+    return rs[b] if nth == 2 else None
+
+
+def _prismatic(sig: Signature, b: int) -> list[int]:
+    return [e for e in sig.blocks[b][0] if isinstance(e, int) and sig.types[e] == "P"]
+
+
+def _fixed_block_ok(sig: Signature, b: int, axis: int | None) -> bool:
+    """A block of the fixed region: only parallel/perpendicular pairs and mutually
+    perpendicular P joints, or (where `axis` allows) a family about `axis`; a fixed block that
+    is a special case of the allowed family is rejected."""
+    ps = _prismatic(sig, b)
+    if _all_fixed(sig, b) and _prismatic_orthogonal(sig, b):
+        if axis is None:
+            return True
+        j = [k for k, p in enumerate(ps) if pair_class(sig, b, axis, p) == "1"]
+        first = axis == sig.blocks[b][0][0]
+        return not j or (j[0] == 0 if first else j[0] == len(ps) - 1)
+    return axis is not None and _family_ok(sig, b, axis, ps)
+
+
+def _family_ok(sig: Signature, b: int, axis: int, ps: list[int]) -> bool:
+    """P_j parallel to `axis`; the P joints on the side of P_j away from `axis` (before it for
+    the block's first axis, after it for the last) are general about `axis` (perpendicular to
+    it, general to the block's other R axis), the others fixed; mutually perpendicular within
+    each side, general across."""
+    el = sig.blocks[b][0]
+    first = axis == el[0]
+    other = el[-1] if first else el[0]
+    par = [k for k, p in enumerate(ps) if pair_class(sig, b, axis, p) == "1"]
+    if len(par) != 1:
+        return False
+    j = par[0]
+    free, fixed = (ps[:j], ps[j + 1:]) if first else (ps[j + 1:], ps[:j])
+    if not free:
+        return False
+    pc = lambda u, v: pair_class(sig, b, u, v)   # noqa: E731
+    return (all(pc(axis, p) == "0" for p in free + fixed)
+            and all(pc(other, p) == "g" for p in free)
+            and all(pc(other, p) in "01" for p in fixed)
+            and all(pc(u, v) == "0" for side in (free, fixed) for u, v in combinations(side, 2))
+            and all(pc(u, v) == "g" for u in free for v in fixed)
+            and all(pc(ps[j], p) == "0" for p in free + fixed))
 
 
 def _horizontal(sig: Signature, b: int, i: int) -> bool:

@@ -214,3 +214,20 @@ def test_bad_options_are_one_line_exit_2(args, words, capsys):
     assert main(["bench", *args]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and words in err
+
+
+def test_quick_text_and_blas_threads(quick_json):
+    from synth_cli.bench.report import text
+    from synth_cli.bench.threads import blas_info, set_blas_threads
+
+    doc, _ = quick_json
+    out = text(doc)
+    for word in ("scara", "industrial", "lwr", "regmult_batched", "N_T"):
+        assert word in out
+    if blas_info()["library"] is None:
+        pytest.skip("no OpenBLAS loaded")
+    try:
+        assert set_blas_threads(2) and blas_info()["threads"] == 2
+    finally:
+        set_blas_threads(1)
+    assert blas_info()["threads"] == 1

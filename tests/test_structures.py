@@ -2,6 +2,10 @@
 
 import json
 import math
+import os
+import re
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -26,8 +30,30 @@ def test_counts():
     full = enumerate_structures(TaskDoF.GENERAL)
     both = enumerate_structures(TaskDoF.GENERAL, include_rank_deficient=True)
     assert not any(s.rank_deficient for s in full)
-    assert len(both) - len(full) == sum(s.rank_deficient for s in both) > 20
+    assert len(full) == 323                       # 309 of the library + 14 (structures/README.md)
+    assert len(both) - len(full) == sum(s.rank_deficient for s in both) == 42
     assert len({s.name for s in both}) == len(both)
+
+
+@pytest.mark.parametrize("dof", list(TaskDoF))
+def test_names_form_and_unique(dof):
+    both = enumerate_structures(dof, include_rank_deficient=True)
+    pattern = re.compile(rf"^S{dof.n_joints}([RP]{{{dof.n_joints}}})s?[1-9][0-9]*$")
+    for s in both:
+        m = pattern.match(s.name)
+        assert m and m.group(1) == s.types, s.name
+        assert get_structure(s.name) is s
+    assert len({s.name for s in both}) == len(both)
+
+
+def test_names_do_not_need_shared(tmp_path):
+    """Run time names come from the committed lists: the same without ../shared."""
+    code = ("from synth_cli.structures import enumerate_structures as e; "
+            "print(' '.join(s.name for s in e('3T1R')))")
+    env = dict(os.environ, SYNTH_SHARED=str(tmp_path / "absent"))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == [s.name for s in enumerate_structures(TaskDoF.SCHOENFLIES)]
 
 
 def _rho(structure, rng):

@@ -22,6 +22,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..chain import parse_angle
 from ..dof import TaskDoF
 from .equivalence import Signature, signatures
 from .kinematics import FREE, Spec
@@ -102,8 +103,10 @@ _JOINT_TEXT = re.compile(r"([RP])\[([^,\]]+),([^,\]]+),([^,\]]+)\]")
 
 def template_of_text(text: str) -> tuple[Spec, ...]:
     """Inverse of `render.joint_text`: 'R[0,pi/2,q] P[0,0,theta2] ...'."""
-    from .library import _angle
-    return tuple(Spec(t, _angle(b), _angle(a), _angle(th) if t == "P" else 0.0)
+    def angle(text):
+        x = parse_angle(text)
+        return FREE if x is None else x
+    return tuple(Spec(t, angle(b), angle(a), angle(th) if t == "P" else 0.0)
                  for t, b, a, th in _JOINT_TEXT.findall(text))
 
 

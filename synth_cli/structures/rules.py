@@ -273,4 +273,7 @@ def describe(sig: Signature) -> str:
             text += f" perp {','.join(per)}" if per else ""
             text += f" general to {','.join(gen)}" if gen else ""
             parts.append(text)
+        axis = family_axis(sig, b)
+        if axis is not None and not _all_fixed(sig, b):
+            parts.append(f"family about R{axis + 1}")
     return "; ".join(parts)

@@ -12,7 +12,8 @@ import pytest
 
 from chains import random_chain, random_delta
 from synth_cli.bench import run as bench_run
-from synth_cli.bench.methods import (BoundCall, InvDyn, Pinocchio, RegMult, RegMultBatched,
+from synth_cli.symbolic.compiled import BoundCall
+from synth_cli.bench.methods import (InvDyn, Pinocchio, RegMult, RegMultBatched,
                                      relative_deviation)
 from synth_cli.bench.problem import Kernels, StackLayout, make_problem, random_deltas
 from synth_cli.bench.report import robot_summary

@@ -14,7 +14,6 @@ agreement check. What a timed call contains:
 
 from __future__ import annotations
 
-import ctypes
 
 import numpy as np
 
@@ -25,46 +24,6 @@ from .problem import Problem, StackLayout
 MAX_CHUNK_BYTES = 256 * 2**20
 BLOCK_BYTES = 2**20  # stack and output per sample block: half of a 2 MiB L2 cache
 MIN_BLOCK = 16
-
-
-class BoundCall:
-    """A compiled trajectory function with its arrays bound once; `rebind` swaps one pointer.
-
-    Removes the per-call argument checks (about 16 us) of `TrajectoryFunction.__call__`, so the
-    per-delta baseline pays only the C loop. Falls back to the checked call without a compiler.
-    """
-
-    def __init__(self, f, args, outs):
-        self.f = f
-        self.args = [np.ascontiguousarray(a, dtype=np.float64) for a in args]
-        self.outs = list(outs)
-        self.n = max([a.shape[0] for a in self.args if a.ndim == 2] or [1])
-        lib = getattr(f, "_lib", None)
-        self._loop = lib.synth_loop if lib is not None else None
-        if self._loop is not None:
-            self._ins = (ctypes.c_void_p * len(args))(*[a.ctypes.data for a in self.args])
-            self._in_stride = (ctypes.c_longlong * len(args))(
-                *[size if a.ndim == 2 else 0 for size, a in zip(f.in_sizes, self.args)])
-            self._outp = (ctypes.c_void_p * len(outs))(*[o.ctypes.data for o in self.outs])
-            self._out_stride = (ctypes.c_longlong * len(outs))(*[r * c for r, c in f.out_shapes])
-
-    def rebind(self, arg: int | None = None, value=None, out: int | None = None, buffer=None):
-        """Point input `arg` at `value` and/or output `out` at `buffer` (kept alive by caller)."""
-        if arg is not None:
-            self.args[arg] = value
-            if self._loop is not None:
-                self._ins[arg] = value.ctypes.data
-        if out is not None:
-            self.outs[out] = buffer
-            if self._loop is not None:
-                self._outp[out] = buffer.ctypes.data
-
-    def __call__(self):
-        if self._loop is None:
-            self.f(*self.args, out=self.outs)
-        elif self._loop(self.n, self._ins, self._in_stride, self._outp, self._out_stride,
-                        self.f.threads):
-            raise SolveError(f"{self.f.name}: evaluation failed")
 
 
 def _inputs(p: Problem):
@@ -101,7 +60,7 @@ class InvDyn(_Method):
         deltas = np.ascontiguousarray(deltas, dtype=float)
         out = np.empty((len(deltas), self.p.n_samples, self.p.n))
         first = deltas[0] if self.variant == "delta" else self.K @ deltas[0]
-        call = BoundCall(self.f, [*_inputs(self.p), first], [out[0]])
+        call = self.f.bind([*_inputs(self.p), first], [out[0]])
         if self.variant == "delta":
             def run():
                 for j in range(len(deltas)):
@@ -143,7 +102,7 @@ class _Stack:
             self.offsets = list(zip(np.r_[0, ends[:-1]], ends))
         self.rows_per_sample = n if layout is StackLayout.DENSE else 1
         self.entries_per_sample = sum(b.shape[1] for b in self.blocks) * self.rows_per_sample
-        self.compute = BoundCall(self.f, _inputs(problem), self.bufs)
+        self.compute = self.f.bind(_inputs(problem), self.bufs)
 
     def sample_blocks(self, block: int):
         """[(s0, s1, compute samples s0..s1 of the stack)], blocks of `block` samples."""
@@ -151,7 +110,7 @@ class _Stack:
         for s0 in range(0, p.n_samples, block):
             s1 = min(p.n_samples, s0 + block)
             args = [p.q[s0:s1], p.qd[s0:s1], p.qdd[s0:s1], p.kernels.rho, p.gravity_mps2]
-            out.append((s0, s1, BoundCall(self.f, args, [b[s0:s1] for b in self.bufs])))
+            out.append((s0, s1, self.f.bind(args, [b[s0:s1] for b in self.bufs])))
         return out
 
 

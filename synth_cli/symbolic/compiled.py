@@ -141,8 +141,12 @@ class TrajectoryFunction:
     def is_compiled(self) -> bool:
         return self._lib is not None
 
+    def bind(self, args, outs) -> "BoundCall":
+        """Bind input and output arrays once; calling the result re-evaluates (no checks)."""
+        return BoundCall(self, args, outs)
+
     def _prepare(self, args):
-        """-> (arrays, per-sample flags, N). (N, size) inputs vary per sample, (size,) are shared."""
+        """-> (arrays, per-sample flags, N): (N, size) inputs vary per sample, (size,) shared."""
         if len(args) != len(self.in_sizes):
             raise ValueError(f"{self.name}: expected {len(self.in_sizes)} inputs "
                              f"({', '.join(self.in_names)}), got {len(args)}")
@@ -197,6 +201,47 @@ class TrajectoryFunction:
         res = [res] if not isinstance(res, (list, tuple)) else res
         for o, r in zip(outs, res):
             o.reshape(-1)[:] = np.asarray(r.full()).reshape(-1, order="F")
+
+
+class BoundCall:
+    """A compiled trajectory function with its arrays bound once; `rebind` swaps one pointer.
+
+    Removes the per-call argument checks (about 16 us) of `TrajectoryFunction.__call__`, so the
+    per-delta baseline pays only the C loop. Falls back to the checked call without a compiler.
+    """
+
+    def __init__(self, f, args, outs):
+        self.f = f
+        self.args = [np.ascontiguousarray(a, dtype=np.float64) for a in args]
+        self.outs = list(outs)
+        self.n = max([a.shape[0] for a in self.args if a.ndim == 2] or [1])
+        lib = f._lib
+        self._loop = lib.synth_loop if lib is not None else None
+        if self._loop is not None:
+            self._ins = (ctypes.c_void_p * len(args))(*[a.ctypes.data for a in self.args])
+            self._in_stride = (ctypes.c_longlong * len(args))(
+                *[size if a.ndim == 2 else 0 for size, a in zip(f.in_sizes, self.args)])
+            self._outp = (ctypes.c_void_p * len(outs))(*[o.ctypes.data for o in self.outs])
+            self._out_stride = (ctypes.c_longlong * len(outs))(
+                *[r * c for r, c in f.out_shapes])
+
+    def rebind(self, arg: int | None = None, value=None, out: int | None = None, buffer=None):
+        """Point input `arg` at `value` and/or output `out` at `buffer` (kept alive by caller)."""
+        if arg is not None:
+            self.args[arg] = value
+            if self._loop is not None:
+                self._ins[arg] = value.ctypes.data
+        if out is not None:
+            self.outs[out] = buffer
+            if self._loop is not None:
+                self._outp[out] = buffer.ctypes.data
+
+    def __call__(self):
+        if self._loop is None:
+            self.f(*self.args, out=self.outs)
+        elif self._loop(self.n, self._ins, self._in_stride, self._outp, self._out_stride,
+                        self.f.threads):
+            raise SolveError(f"{self.f.name}: evaluation failed")
 
 
 def _load(f: ca.Function):

@@ -3,9 +3,10 @@
 Per joint sequence: all templates of the discrete candidate space (`rules.candidates`), their
 relation signatures, the rules, the task-DoF check, then one representative per signature (the
 simplest MDH writing: fewest free angles, then the first in candidate order). Equal signatures
-are equivalent writings; the rules put general angles only in general blocks, so no emitted
+are equivalent writings; the rules put general angles only in general blocks and in the
+families of perpendicular blocks, whose fixed special cases they reject, so no emitted
 structure refines (is a special case of) another; `tests/test_structures_equivalence.py` checks
-both, the latter also numerically.
+both, the latter also numerically. Names come from the committed lists (naming.py).
 """
 
 from __future__ import annotations

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..chain import parse_angle
 from ..dof import TaskDoF
+from ..errors import CatalogError
 from .equivalence import Signature, signatures
 from .kinematics import FREE, Spec
 
@@ -119,7 +120,12 @@ def committed_source(dof: TaskDoF) -> dict[Signature, str]:
     entries = []
     path = DATA_DIR / f"{dof.value}.json"
     if path.is_file():
-        entries += [(e["name"], template_of_json(e["joints"])) for e in json.loads(path.read_text())]
+        try:
+            entries += [(e["name"], template_of_json(e["joints"]))
+                        for e in json.loads(path.read_text())]
+        except (ValueError, KeyError, TypeError) as exc:
+            raise CatalogError(f"{path}: not a structure list ({exc}); regenerate with "
+                               "python -m synth_cli.structures.generate") from None
     path = DATA_DIR / f"{dof.value}_rules.tsv"
     if path.is_file():
         for line in path.read_text().splitlines():

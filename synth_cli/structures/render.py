@@ -30,11 +30,11 @@ def joint_text(structure: Structure) -> str:
 
 
 def table_lines(found: tuple[Structure, ...]) -> list[str]:
-    head = f"{'name':<14}{'ee_dof':<8}{'rank':<6}{'MDH per joint: type[beta,alpha,theta]':<64}free"
+    head = f"{'name':<14}{'ee_dof':<8}{'rank':<6}{'MDH per joint: type[beta,alpha,theta]':<66} free"
     lines = [head, "-" * (len(head) + 20)]
     for s in found:
         rank = "def" if s.rank_deficient else "full"
-        lines.append(f"{s.name:<14}{s.ee_dof:<8}{rank:<6}{joint_text(s):<64}{' '.join(s.free)}")
+        lines.append(f"{s.name:<14}{s.ee_dof:<8}{rank:<6}{joint_text(s):<66} {' '.join(s.free)}")
     lines.append(f"{len(found)} structures")
     return lines
 

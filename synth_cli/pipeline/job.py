@@ -88,6 +88,12 @@ def _nominal_links(design, space, links_cls):
     return links_cls(mass_per_length_kg_m=lam, joint_mass_kg=joint_mass)
 
 
+def _score(design) -> float:
+    """The first objective of the best design (mass in kg, or energy in J)."""
+    best = design.best
+    return best.mass_kg if design.objectives[0].value == "mass" else float(best.energy_j)
+
+
 def run_structure(spec) -> StructureResult:
     """The job of one structure (spec: pipeline.run.JobSpec)."""
     try:
@@ -122,7 +128,11 @@ def _run(spec) -> StructureResult:
                         for s in structure_seed(spec.seed, structure.name).spawn(2))
     traj = timed("trajectory", build_trajectory, task)
     catalogs, payload = _catalogs(task), _payload(task)
-    settings = SelectionSettings()
+    d = task.drivetrain
+    settings = SelectionSettings(objectives=d.objective, material=d.material,
+                                 safety_factor=d.safety_factor, stress=d.stress,
+                                 population=d.population, generations=d.generations,
+                                 stall_generations=d.stall_generations)
     gravity = np.asarray(task.gravity_m_s2, dtype=float)
     cache = spec.cache if spec.cache else None
     links = NominalLinks()
@@ -143,7 +153,7 @@ def _run(spec) -> StructureResult:
             design = timed("loop3", select_drivetrain, stack, catalogs, payload, rng_sel,
                            settings)
             if design.feasible and (round_best is None or
-                                    design.best.mass_kg < round_best.design.best.mass_kg):
+                                    _score(design) < _score(round_best.design)):
                 problem = design_problem(stack, catalogs, payload, settings)
                 round_best = _Best(cand, stack, problem, design)
         if round_best is None:
@@ -183,7 +193,7 @@ def _result(structure, best: _Best, timings, rounds) -> StructureResult:
     return StructureResult(
         name=structure.name, status=Status.OK, message="", structure=structure.to_json(),
         chain=replace(structure, joints=cand.chain.joints).to_json(),
-        timings_s=timings, objective=float(design.mass_kg), objectives=objectives,
+        timings_s=timings, objective=_score(best.design), objectives=objectives,
         rho=cand.rho_vector, rho_names=tuple(k for k, _ in cand.rho),
         base=np.asarray(cand.base_transform), ee=cand.chain.ee.matrix(dict(cand.chain.nominal)),
         q=cand.q, qd=cand.qd, qdd=cand.qdd, delta=delta, rotor_inertia_kgm2=rotor,

@@ -12,9 +12,9 @@ import yaml
 from ..chain import parse_angle
 from ..dof import TaskDoF
 from ..errors import ConfigError
-from .schema import (BaseRegion, Catalogs, Conditioning, CsvSamples, Hessian, JointLimits,
-                     LinkLengths, ObjectiveWeights, Payload, Profile, SolverSettings, Task,
-                     Waypoints)
+from .schema import (BaseRegion, Catalogs, Conditioning, CsvSamples, DriveTrain, Hessian,
+                     JointLimits, LinkLengths, ObjectiveWeights, Payload, Profile,
+                     SolverSettings, Task, Waypoints)
 
 WAYPOINT_SIZE = {TaskDoF.PLANAR: 3, TaskDoF.SCHOENFLIES: 4, TaskDoF.GENERAL: 6}
 WAYPOINT_LAYOUT = {TaskDoF.PLANAR: "[x, y, yaw]", TaskDoF.SCHOENFLIES: "[x, y, z, yaw]",
@@ -117,7 +117,7 @@ def load_task(path: str | Path) -> Task:
 
 _TOP = ("name", "dof", "trajectory", "n_samples", "gravity_m_s2", "payload", "tool_offset_m",
         "base", "link_lengths", "joint_limits", "conditioning", "objective", "solver", "seed",
-        "catalogs")
+        "catalogs", "drivetrain")
 
 
 def parse_task(raw, path: Path) -> Task:
@@ -171,8 +171,29 @@ def parse_task(raw, path: Path) -> Task:
     kw["catalogs"] = r.section(raw, "catalogs", Catalogs, {
         k: (lambda v, key: r.existing_file(v, key, folder))
         for k in ("motors", "gears", "linear_drives", "tubes")})
+    kw["drivetrain"] = r.section(raw, "drivetrain", DriveTrain, {
+        "objective": lambda v, k: _objective(r, v, k), "material": lambda v, k: _text(r, v, k),
+        "safety_factor": pos, "stress": r.boolean,
+        "population": lambda v, k: r.integer(v, k, 4),
+        "generations": lambda v, k: r.integer(v, k, 1),
+        "stall_generations": lambda v, k: r.integer(v, k, 1)})
     return Task(name=raw["name"].strip(), dof=dof, trajectory=trajectory, source=path.resolve(),
                 **kw)
+
+
+def _text(r: _Reader, value, key: str) -> str:
+    if not isinstance(value, str) or not value.strip():
+        r.fail(key, f"expected a non-empty string, got {value!r}")
+    return value.strip()
+
+
+def _objective(r: _Reader, value, key: str) -> str:
+    allowed = ("mass", "energy")
+    parts = [p.strip() for p in _text(r, value, key).split(",")]
+    bad = [p for p in parts if p not in allowed]
+    if bad or len(set(parts)) != len(parts):
+        r.fail(key, f"{value!r}: expected mass, energy or mass,energy")
+    return ",".join(parts)
 
 
 def _inertia(r: _Reader, value, key: str):

@@ -26,10 +26,9 @@ class Profile(enum.Enum):
 
 
 class Hessian(enum.Enum):
-    """IPOPT's Hessian: exact, L-BFGS, or auto (exact up to 4 joints, L-BFGS above: for 6
-    joints the exact Hessian costs more time than it saves iterations)."""
+    """IPOPT's Hessian. Exact is the robust default; L-BFGS is 2-3x faster per 6-joint
+    structure where it converges (the industrial 6R) but stalls on most enumerated ones."""
 
-    AUTO = "auto"
     EXACT = "exact"
     LIMITED_MEMORY = "limited-memory"
 
@@ -116,7 +115,20 @@ class SolverSettings:
     max_iter: int = 150
     tol: float = 1e-6
     constr_viol_tol: float = 1e-8
-    hessian: Hessian = Hessian.AUTO
+    hessian: Hessian = Hessian.EXACT
+
+
+@dataclass(frozen=True)
+class DriveTrain:
+    """Loop 3 (drive-train and link-tube selection) settings."""
+
+    objective: str = "mass"  # "mass", "energy" or "mass,energy" (a Pareto front)
+    material: str = "Al 6061-T6"  # tube material, by name in the tube catalog
+    safety_factor: float = 2.0  # von Mises stress against yield strength / safety factor
+    stress: bool = True
+    population: int = 100
+    generations: int = 100
+    stall_generations: int = 25
 
 
 @dataclass(frozen=True)
@@ -146,4 +158,5 @@ class Task:
     solver: SolverSettings = field(default_factory=SolverSettings)
     seed: int = 0
     catalogs: Catalogs = field(default_factory=Catalogs)
+    drivetrain: DriveTrain = field(default_factory=DriveTrain)
     source: Path | None = None

@@ -41,7 +41,7 @@ def write(tmp_path: Path, data, name="task.yaml") -> Path:
 def test_minimal_task_gets_defaults(tmp_path):
     task = load_task(write(tmp_path, MINIMAL))
     assert task.gravity_m_s2 == (0.0, 0.0, -9.81)
-    assert task.solver.hessian is Hessian.AUTO
+    assert task.solver.hessian is Hessian.EXACT
     assert task.joint_limits.revolute_rad[1] == pytest.approx(math.radians(170))
     assert task.payload.mass_kg == 0.0
     assert task.catalogs.motors is None
@@ -54,13 +54,13 @@ def test_full_fields_and_pi_expressions(tmp_path):
                          "inertia_kgm2": [[0.1, 0, 0], [0, 0.2, 0], [0, 0, 0.3]]},
                 base={"x_m": [-0.1, 0.1], "yaw_free": False, "yaw_rad": "pi/2"},
                 joint_limits={"revolute_rad": ["-pi", "pi"]},
-                solver={"hessian": "exact", "keypoints": 12},
+                solver={"hessian": "limited-memory", "keypoints": 12},
                 catalogs={"motors": "motors.yaml"})
     task = load_task(write(tmp_path, data))
     assert task.payload.inertia_kgm2[2][2] == 0.3
     assert task.base.yaw_rad == pytest.approx(math.pi / 2)
     assert task.joint_limits.revolute_rad == (-math.pi, math.pi)
-    assert task.solver.hessian is Hessian.EXACT and task.solver.keypoints == 12
+    assert task.solver.hessian is Hessian.LIMITED_MEMORY and task.solver.keypoints == 12
     assert task.catalogs.motors == (tmp_path / "motors.yaml").resolve()
     assert task.seed == 7 and task.n_samples == 50
 

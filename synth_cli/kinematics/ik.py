@@ -78,11 +78,17 @@ def pose_errors(problem, p, rot, p_des, rot_des) -> tuple[np.ndarray, np.ndarray
 
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Batched a^-1 b for (P, n, n) and (P, n); the pseudo-inverse where a is singular."""
+    """Batched a^-1 b for (P, n, n) and (P, n); the pseudo-inverse where a is singular, NaN
+    where a or b is not finite."""
+    bad = ~(np.isfinite(a).all(axis=(1, 2)) & np.isfinite(b).all(axis=1))
+    if bad.any():
+        a = np.where(bad[:, None, None], np.eye(a.shape[1]), a)
+        b = np.where(bad[:, None], 0.0, b)
     try:
-        return np.linalg.solve(a, b[:, :, None])[:, :, 0]
+        x = np.linalg.solve(a, b[:, :, None])[:, :, 0]
     except np.linalg.LinAlgError:
-        return np.einsum("kij,kj->ki", np.linalg.pinv(a), b)
+        x = np.einsum("kij,kj->ki", np.linalg.pinv(a), b)
+    return np.where(bad[:, None], np.nan, x)
 
 
 def task_jacobian(problem, jac: np.ndarray) -> np.ndarray:
@@ -103,7 +109,9 @@ def newton(problem, kin: BatchKinematics, q0, rho, p_des, rot_des, iterations: i
         if not active.any():
             break
         js = task_jacobian(problem, jac)
-        jjt = js @ js.transpose(0, 2, 1) + 1e-10 * eye
+        e = np.where(np.isfinite(e), e, 0.0)
+        damping = 1e-2 * np.einsum("ki,ki->k", e, e) + 1e-12  # Levenberg-Marquardt, -> 0 at the root
+        jjt = js @ js.transpose(0, 2, 1) + damping[:, None, None] * eye
         dq = np.einsum("kji,kj->ki", js, solve(jjt, e))
         dq = np.where(np.isfinite(dq), dq, 0.0)
         big = np.abs(dq).max(axis=1, keepdims=True)

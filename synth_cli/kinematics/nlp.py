@@ -25,6 +25,7 @@ import numpy as np
 
 from ..chain import Placement, is_joint_marker
 from ..dof import TaskDoF
+from ..errors import ConfigError
 from ..structures import Structure
 from ..symbolic import build_model
 from ..task.schema import Hessian, Task
@@ -35,7 +36,6 @@ CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction o
 JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the limits
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
 LENGTH_KEYS = ("a", "b", "d")
-AUTO_EXACT_MAX_JOINTS = 4
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
 
 
@@ -93,8 +93,8 @@ class Loop2Problem:
         self.rows = list(task.dof.indices)
         self.n_trans = task.dof.n_translations
         if len(self.rows) != self.n:
-            raise ValueError(f"structure {structure.name} has {self.n} joints, a "
-                             f"{task.dof.value} task needs {len(self.rows)}")
+            raise ConfigError(f"structure {structure.name} has {self.n} joints, a "
+                              f"{task.dof.value} task needs {len(self.rows)}")
         self.length_m = task.conditioning.characteristic_length_m
         self.row_scale = np.array([1 / self.length_m] * self.n_trans + [1.0] * (self.n
                                                                             - self.n_trans))
@@ -260,8 +260,7 @@ class Loop2Problem:
 
     @property
     def exact_hessian(self) -> bool:
-        h = self.task.solver.hessian
-        return h is Hessian.EXACT or (h is Hessian.AUTO and self.n <= AUTO_EXACT_MAX_JOINTS)
+        return self.task.solver.hessian is Hessian.EXACT
 
     # -- variable layout -----------------------------------------------------------------
     def split(self, x):

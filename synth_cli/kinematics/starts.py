@@ -3,8 +3,8 @@
 A start is a random rho (uniform in its bounds) and a random q at the first keypoint, carried
 along the keypoints by Newton continuation (second-order prediction from the previous one),
 with qd, qdd from the Jacobian. Batched over many samples at once. A start is screened when it
-reaches every keypoint inside the joint limits, keeps one sign of det J and the conditioning
-bound, fits each joint's travel range, and satisfies the step bound between keypoints.
+reaches every keypoint, keeps one sign of det J and fits each joint's travel range; screened
+starts are ranked by how far they miss the conditioning and step bounds.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ class Start:
     qdd: np.ndarray
     sign: int
     screened: bool
-    violation: float
+    violation: float  # soft violation when screened, hard violation otherwise
 
 
 def _sample(problem: Loop2Problem, rng: np.random.Generator, count: int):
@@ -85,7 +85,9 @@ def _batch(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator
 
 
 def _violation(problem: Loop2Problem, q, qd, qdd, err, det, mu):
-    """Per start: total violation of the screening conditions (0 = screened)."""
+    """Per start: (hard, soft) violations. Hard: inverse kinematics at every keypoint, one
+    sign of det J, each joint's travel inside its range (0 = screened). Soft, for ranking the
+    screened starts: the conditioning bound and the step bound, which IPOPT can repair."""
     span = (q.max(axis=1) - q.min(axis=1)) / 2
     lim = np.maximum(span - problem.half_range, 0)
     sign = np.sign(det[:, :1])
@@ -95,16 +97,19 @@ def _violation(problem: Loop2Problem, q, qd, qdd, err, det, mu):
             - dt**2 / 12 * (qdd[:, :-1] - qdd[:, 1:]))
     step_v = np.maximum(np.abs(step) - BRANCH_STEP, 0)
     ik = np.where(err > 1e-8, np.minimum(err, 1e6), 0.0)
+    flips = (np.sign(det) != sign).sum(axis=1)
     with np.errstate(invalid="ignore"):
-        total = (lim.sum(axis=1) + cond.sum(axis=1) / max(problem.mu_min, 1e-12)
-                 + step_v.sum(axis=(1, 2)) + 10 * ik.sum(axis=1))
-    return np.where(np.isfinite(total), total, np.inf), sign[:, 0]
+        hard = lim.sum(axis=1) + 10 * ik.sum(axis=1) + flips
+        soft = cond.sum(axis=1) / max(problem.mu_min, 1e-12) + step_v.sum(axis=(1, 2))
+    hard = np.where(np.isfinite(hard), hard, np.inf)
+    return hard, np.where(np.isfinite(soft), soft, np.inf), sign[:, 0]
 
 
 def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator,
                     count: int) -> tuple[list[Start], int]:
-    """Up to `count` screened starts (in sampling order) and the number of samples drawn;
-    when none passes, the FALLBACK_STARTS least-violating ones, marked unscreened."""
+    """Up to `count` screened starts and the number of samples drawn. Sampling goes on in
+    rounds until 2 x count starts pass (or ROUNDS are done); the `count` with the smallest soft
+    violation are used. When none passes, the FALLBACK_STARTS least-violating, unscreened."""
     batch = max(32, 8 * count)
     good: list[Start] = []
     spare: list[Start] = []
@@ -112,15 +117,17 @@ def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.
     for _ in range(ROUNDS):
         rho, centre, q, qd, qdd, err, det, mu = _batch(problem, kin, rng, batch)
         drawn += batch
-        violation, sign = _violation(problem, q, qd, qdd, err, det, mu)
+        hard, soft, sign = _violation(problem, q, qd, qdd, err, det, mu)
         for i in range(batch):
-            start = Start(rho[i], centre[i], q[i], qd[i], qdd[i], int(sign[i]) or 1,
-                          bool(violation[i] == 0), float(violation[i]))
-            (good if start.screened else spare).append(start)
-        if len(good) >= count:
-            return good[:count], drawn
+            screened = bool(hard[i] == 0)
+            start = Start(rho[i], centre[i], q[i], qd[i], qdd[i], int(sign[i]) or 1, screened,
+                          float(soft[i] if screened else hard[i]))
+            (good if screened else spare).append(start)
+        if len(good) >= 2 * count:
+            break
     if good:
-        return good, drawn
+        good.sort(key=lambda s: s.violation)  # stable: ties keep the sampling order
+        return good[:count], drawn
     spare = [s for s in spare if np.isfinite(s.violation)]
     spare.sort(key=lambda s: s.violation)
     return spare[:FALLBACK_STARTS], drawn

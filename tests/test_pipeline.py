@@ -1,0 +1,241 @@
+"""`synth run` end to end on a small task: results, reproducibility across executors, resume
+after SIGKILL and SIGINT, and the URDF of the result against the stored torques."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from synth_cli.cli.main import main
+from synth_cli.export.urdf import read_armature, to_urdf
+from synth_cli.results import ResultsReader, Status
+from synth_cli.results.robot import chain_of
+from synth_cli.symbolic import build_model, compiled
+
+TASK = Path(__file__).parent / "resources" / "tiny_2t1r.yaml"
+NAMES = "S3RRR1,S3RRP1,S3PRR1"
+SYNTH = [sys.executable, "-m", "synth_cli"]
+
+
+def digest(path) -> dict:
+    """Everything stored per structure except timings: arrays, names, status, messages."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        out["ranking"] = [x.decode() if isinstance(x, bytes) else x
+                          for x in f["ranking/names"][()]]
+        out["task"] = f["task"][()]
+        for name, g in f["structures"].items():
+            attrs = {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                     for k, v in g.attrs.items() if not k.startswith("time_")}
+            arrays = {}
+            g.visititems(lambda k, d: arrays.__setitem__(k, _value(d[()]))
+                         if isinstance(d, h5py.Dataset) else None)
+            out[name] = (attrs, arrays)
+    return out
+
+
+def _value(x):
+    if isinstance(x, np.ndarray) and x.dtype.kind == "O":
+        return tuple(v.decode() if isinstance(v, bytes) else v for v in x.ravel())
+    return x.tobytes() if isinstance(x, np.ndarray) else x
+
+
+def run(tmp_path, out="r.h5", *extra, cache=True):
+    args = ["run", str(TASK), "-o", str(tmp_path / out), "--structures", NAMES, "--no-progress",
+            *extra]
+    if cache:
+        args += ["--cache", str(tmp_path / "cache")]
+    return main(args)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """One uninterrupted in-process run (workers = 1), shared by the comparisons."""
+    tmp = tmp_path_factory.mktemp("ref")
+    assert run(tmp, "ref.h5", "--workers", "1") == 0
+    return tmp / "ref.h5"
+
+
+def test_results_file_layout_and_kinematics(reference):
+    r = ResultsReader(reference)
+    assert r.attrs["format"] == "synth-results" and r.attrs["complete"]
+    assert sorted(r.names) == sorted(NAMES.split(","))
+    ok = [n for n, s, _ in r.ranking if s == Status.OK.value]
+    assert ok, "the tiny task must be feasible for some structure"
+    objectives = [o for _, s, o in r.ranking if s == Status.OK.value]
+    assert objectives == sorted(objectives)
+    for name in ok:
+        s = r.structure(name)
+        chain, rho = chain_of(s)
+        model = build_model(chain)
+        _, t_ee = compiled(model.fk)(s.q, rho)
+        np.testing.assert_allclose(t_ee[:, :3, 3], r.trajectory["position"], atol=1e-8)
+        # the task's twist (vx, vy, wz of 2T1R) from J(q) qd
+        twist = np.einsum("kij,kj->ki", compiled(model.jacobian)(s.q, rho), s.qd)
+        ref = np.hstack([r.trajectory["velocity"], r.trajectory["angular_velocity"]])
+        np.testing.assert_allclose(twist[:, [0, 1, 5]], ref[:, [0, 1, 5]], atol=1e-7)
+        assert s.tau.shape == s.q.shape and s.delta.shape == (10 * s.q.shape[1],)
+        assert len(s.motor) == s.q.shape[1]
+        assert all(np.nanmin(m) >= -1e-9 for m in s.margins.values())
+
+
+def test_urdf_of_the_result_reproduces_stored_torques(reference, tmp_path):
+    pin = pytest.importorskip("pinocchio")
+    r = ResultsReader(reference)
+    name = r.names[0]
+    s = r.structure(name)
+    assert main(["export-urdf", str(reference), name, "-o", str(tmp_path / "robot.urdf")]) == 0
+    text = (tmp_path / "robot.urdf").read_text()
+    assert text == to_urdf(s)
+    model = pin.buildModelFromXML(text)
+    arm = read_armature(text)
+    model.armature[:] = [arm[f"joint{i + 1}"] for i in range(model.nv)]
+    model.gravity = pin.Motion(r.gravity, np.zeros(3))
+    data = model.createData()
+    tau = np.array([pin.rnea(model, data, q, qd, qdd) for q, qd, qdd in
+                    zip(s.q, s.qd, s.qdd)])
+    np.testing.assert_allclose(tau, s.tau, atol=1e-9 * np.abs(s.tau).max())
+
+
+def test_two_workers_give_identical_results(reference, tmp_path):
+    assert run(tmp_path, "two.h5", "--workers", "2") == 0
+    assert digest(tmp_path / "two.h5") == digest(reference)
+
+
+def test_refuses_to_overwrite_and_other_seed_differs(reference, tmp_path, capsys):
+    target = tmp_path / "r.h5"
+    target.write_bytes(reference.read_bytes())
+    before = target.read_bytes()
+    assert run(tmp_path, "r.h5", "--workers", "1") == 2
+    assert "--overwrite" in capsys.readouterr().err and target.read_bytes() == before
+    assert run(tmp_path, "r.h5", "--workers", "1", "--resume", "--seed", "4") == 2
+    assert target.read_bytes() == before
+    assert run(tmp_path, "r.h5", "--workers", "1", "--overwrite", "--seed", "4") == 0
+    assert digest(target) != digest(reference)
+
+
+def _wait_for(predicate, timeout_s=120.0):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@pytest.mark.parametrize("after_shards", [0, 1, 2])
+def test_sigkill_then_resume_equals_uninterrupted(reference, tmp_path, after_shards):
+    out = tmp_path / "k.h5"
+    parts = tmp_path / "k.h5.parts"
+    cmd = [*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES, "--workers", "1",
+           "--no-progress", "--cache", str(tmp_path / "cache")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        assert _wait_for(lambda: parts.is_dir() and len(list(parts.glob("*.h5"))) >= after_shards
+                         or proc.poll() is not None)
+        if after_shards:
+            time.sleep(0.2 * after_shards)  # land somewhere inside the next structure
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(30)
+    if out.exists():  # whatever is on disk opens
+        ResultsReader(out)
+    resumed = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert digest(out) == digest(reference)
+    assert not parts.exists()
+
+
+def test_sigint_stops_cleanly_and_says_how_to_resume(reference, tmp_path):
+    out = tmp_path / "i.h5"
+    parts = tmp_path / "i.h5.parts"
+    cmd = [*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES, "--workers", "1",
+           "--no-progress", "--cache", str(tmp_path / "cache")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) or proc.poll() is not None)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the run finished before the interrupt arrived")
+    assert proc.returncode == 130
+    assert "--resume" in err and "Traceback" not in err
+    ResultsReader(out)
+    assert subprocess.run([*cmd, "--resume"], capture_output=True, timeout=600).returncode == 0
+    assert digest(out) == digest(reference)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def dask_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    bindir = Path(sys.executable).parent
+    dask = str(bindir / "dask") if (bindir / "dask").exists() else "dask"
+    env = {**os.environ, "MALLOC_MMAP_THRESHOLD_": "4194304"}
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, start_new_session=True, env=env)]
+    procs.append(subprocess.Popen([dask, "worker", addr, "--nworkers", "2", "--nthreads", "1",
+                                   "--host", "127.0.0.1", "--no-dashboard"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                  start_new_session=True, env=env))
+    client = None
+    try:
+        deadline = time.monotonic() + 60
+        while client is None:
+            try:
+                client = distributed.Client(addr, timeout="2s")
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.3)
+        client.wait_for_workers(2, timeout=60)
+        yield addr
+    finally:
+        if client is not None:
+            client.close()
+        for p in procs:
+            os.killpg(p.pid, signal.SIGTERM)
+        for p in procs:
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+
+
+def test_dask_cluster_gives_identical_results(reference, tmp_path, dask_cluster):
+    assert run(tmp_path, "dask.h5", "--scheduler", dask_cluster) == 0
+    assert digest(tmp_path / "dask.h5") == digest(reference)
+
+
+def test_show_json(reference, capsys):
+    assert main(["show", str(reference), "--format", "json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["name"] for r in rows] == ResultsReader(reference).names
+    name = rows[0]["name"]
+    assert main(["show", str(reference), "--structure", name, "--format", "json"]) == 0
+    detail = json.loads(capsys.readouterr().out)
+    assert detail["name"] == name and len(detail["joints"]) == 3
+
+
+def test_plot_writes_pngs(reference, tmp_path):
+    assert main(["plot", str(reference), "-o", str(tmp_path / "plots")]) == 0
+    files = sorted(p.name for p in (tmp_path / "plots").glob("*.png"))
+    assert "ranking.png" in files and len(files) >= 5
+    assert all((tmp_path / "plots" / f).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for f in files)

@@ -134,7 +134,7 @@ def test_bad_gear_type_efficiency_and_duplicates(tmp_path):
 def test_bad_files(tmp_path):
     path = tmp_path / "motors.yaml"
     path.write_text("motors: [unclosed\n")
-    with pytest.raises(CatalogError, match="not valid YAML"):
+    with pytest.raises(CatalogError, match="invalid YAML"):
         load_motors(path)
     with pytest.raises(CatalogError, match="cannot read"):
         load_motors(tmp_path / "missing.yaml")

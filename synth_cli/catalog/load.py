@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import yaml
 
 from ..errors import CatalogError
+from ..yamlsafe import load_yaml
 from .schema import (Catalogs, Gear, GearType, LinearDrive, LinearDriveType, Material, Motor,
                      TubeSet)
 from .units import UnitError, parse_quantity
@@ -65,14 +65,10 @@ _ORDER = {"motor": [("peak_torque_nm", "rated_torque_nm")],
 
 
 def _read(path: Path, key: str) -> list:
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise CatalogError(f"{path}: cannot read ({exc.strerror or exc})") from None
-    except yaml.YAMLError as exc:
-        raise CatalogError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    if not isinstance(data, dict) or key not in data:
-        raise CatalogError(f"{path}: expected a mapping with the key '{key}'")
+    data = load_yaml(path, CatalogError)
+    wanted = "materials" if key == "*" else key
+    if not isinstance(data, dict) or wanted not in data:
+        raise CatalogError(f"{path}: expected a mapping with the key '{wanted}'")
     return data[key] if key != "*" else data
 
 
@@ -186,7 +182,7 @@ def load_linear_drives(path) -> tuple[LinearDrive, ...]:
 
 def load_tubes(path) -> TubeSet:
     path = Path(path)
-    data = _read(path, "materials") and yaml.safe_load(path.read_text())
+    data = _read(path, "*")
     unknown = set(data) - {"outer_diameters", "wall_thicknesses", "materials"}
     if unknown:
         raise CatalogError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}")

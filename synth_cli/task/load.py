@@ -7,11 +7,10 @@ from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
-import yaml
-
 from ..chain import parse_angle
 from ..dof import TaskDoF
 from ..errors import ConfigError
+from ..yamlsafe import load_yaml
 from .schema import (BaseRegion, Catalogs, Conditioning, CsvSamples, DriveTrain, Hessian,
                      JointLimits, LinkLengths, ObjectiveWeights, Payload, Profile,
                      SolverSettings, Task, Waypoints)
@@ -105,14 +104,7 @@ def load_task(path: str | Path) -> Task:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: file not found")
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark else "yaml"
-        raise ConfigError(f"{path}: {where}: invalid YAML ({getattr(exc, 'problem', exc)})") \
-            from None
-    return parse_task(raw, path)
+    return parse_task(load_yaml(path, ConfigError), path)
 
 
 _TOP = ("name", "dof", "trajectory", "n_samples", "gravity_m_s2", "payload", "tool_offset_m",

@@ -100,26 +100,36 @@ def newton(problem, kin: BatchKinematics, q0, rho, p_des, rot_des, iterations: i
     """Damped Newton steps for all configurations at once -> (q, max |scaled error|)."""
     q = np.array(q0, dtype=float)
     eye = np.eye(problem.n)
-    err = np.full(len(q), np.inf)
     for _ in range(iterations):
-        p, rot, jac = kin.pose_jacobian(q, rho)
-        e = task_error(problem, p, rot, p_des, rot_des)
-        err = np.abs(e).max(axis=1)
-        active = err > tol
-        if not active.any():
+        with np.errstate(all="ignore"):  # diverging samples become NaN and are rejected
+            q, err, done = _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol)
+        if done:
             break
-        js = task_jacobian(problem, jac)
-        e = np.where(np.isfinite(e), e, 0.0)
-        damping = 1e-2 * np.einsum("ki,ki->k", e, e) + 1e-12  # Levenberg-Marquardt, -> 0 at the root
-        jjt = js @ js.transpose(0, 2, 1) + damping[:, None, None] * eye
-        dq = np.einsum("kji,kj->ki", js, solve(jjt, e))
-        dq = np.where(np.isfinite(dq), dq, 0.0)
-        big = np.abs(dq).max(axis=1, keepdims=True)
-        dq *= np.minimum(1.0, MAX_STEP / np.maximum(big, 1e-300))
-        q[active] += dq[active]
-    p, rot, _ = kin.pose_jacobian(q, rho)
-    err = np.abs(task_error(problem, p, rot, p_des, rot_des)).max(axis=1)
-    return q, err
+    with np.errstate(all="ignore"):
+        p, rot, _ = kin.pose_jacobian(q, rho)
+        err = np.abs(task_error(problem, p, rot, p_des, rot_des)).max(axis=1)
+    return q, np.where(np.isfinite(err), err, np.inf)
+
+
+def _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol):
+    """One Levenberg-Marquardt step (damping -> 0 at the root: quadratic convergence)."""
+    p, rot, jac = kin.pose_jacobian(q, rho)
+    e = task_error(problem, p, rot, p_des, rot_des)
+    err = np.abs(e).max(axis=1)
+    active = err > tol
+    if not active.any():
+        return q, err, True
+    js = task_jacobian(problem, jac)
+    e = np.where(np.isfinite(e), e, 0.0)
+    damping = 1e-2 * np.einsum("ki,ki->k", e, e) + 1e-12
+    jjt = js @ js.transpose(0, 2, 1) + damping[:, None, None] * eye
+    dq = np.einsum("kji,kj->ki", js, solve(jjt, e))
+    dq = np.where(np.isfinite(dq), dq, 0.0)
+    big = np.abs(dq).max(axis=1, keepdims=True)
+    dq *= np.minimum(1.0, MAX_STEP / np.maximum(big, 1e-300))
+    q = q.copy()
+    q[active] += dq[active]
+    return q, err, False
 
 
 def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate):

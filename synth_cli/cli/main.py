@@ -17,6 +17,7 @@ COMMANDS = {
     "structures": "synth_cli.cli.structures:structures",
     "bench": "synth_cli.cli.bench:bench",
     "run": "synth_cli.cli.run:run",
+    "check": "synth_cli.cli.check:check",
     "show": "synth_cli.cli.show:show",
     "plot": "synth_cli.cli.plot:plot",
     "export-urdf": "synth_cli.cli.export_urdf:export_urdf",
@@ -58,9 +59,13 @@ def main(argv=None) -> int:
     except click.exceptions.Abort:
         click.echo("synth: interrupted", err=True)
         return 130
+    except click.UsageError as exc:
+        where = exc.ctx.command_path if exc.ctx is not None else "synth"
+        click.echo(f"synth: error: {exc.format_message()} (see '{where} --help')", err=True)
+        return 2
     except click.ClickException as exc:
-        exc.show()
-        return 2 if exc.exit_code == 1 else exc.exit_code
+        click.echo(f"synth: error: {exc.format_message()}", err=True)
+        return 2
     except click.exceptions.Exit as exc:
         return exc.exit_code
     except KeyboardInterrupt:

@@ -42,17 +42,26 @@ class _Best:
     design: object
 
 
-def _catalogs(task):
-    from ..catalog import load_catalogs, load_gears, load_linear_drives, load_motors, load_tubes
+def task_catalogs(task):
+    """The task's catalogs (the files it names, synth's own catalogs for the others),
+    validated together with the task's drive-train settings."""
+    from ..catalog import DEFAULT_DIR, load_gears, load_linear_drives, load_motors, load_tubes
     from ..catalog.schema import Catalogs
+    from ..errors import ConfigError
 
-    default = load_catalogs()
     c = task.catalogs
-    return Catalogs(motors=load_motors(c.motors) if c.motors else default.motors,
-                    gears=load_gears(c.gears) if c.gears else default.gears,
-                    linear_drives=(load_linear_drives(c.linear_drives) if c.linear_drives
-                                   else default.linear_drives),
-                    tubes=load_tubes(c.tubes) if c.tubes else default.tubes)
+    cat = Catalogs(motors=load_motors(c.motors or DEFAULT_DIR / "motors.yaml"),
+                   gears=load_gears(c.gears or DEFAULT_DIR / "gears.yaml"),
+                   linear_drives=load_linear_drives(c.linear_drives
+                                                    or DEFAULT_DIR / "linear_drives.yaml"),
+                   tubes=load_tubes(c.tubes or DEFAULT_DIR / "tubes.yaml"))
+    try:
+        cat.tubes.material(task.drivetrain.material)
+    except KeyError:
+        names = ", ".join(m.name for m in cat.tubes.materials)
+        raise ConfigError(f"{task.source}: drivetrain.material: {task.drivetrain.material!r} "
+                          f"is not in the tube catalog ({names})") from None
+    return cat
 
 
 def _payload(task):
@@ -127,7 +136,7 @@ def _run(spec) -> StructureResult:
     rng_kin, rng_sel = (np.random.default_rng(s)
                         for s in structure_seed(spec.seed, structure.name).spawn(2))
     traj = timed("trajectory", build_trajectory, task)
-    catalogs, payload = _catalogs(task), _payload(task)
+    catalogs, payload = task_catalogs(task), _payload(task)
     d = task.drivetrain
     settings = SelectionSettings(objectives=d.objective, material=d.material,
                                  safety_factor=d.safety_factor, stress=d.stress,

@@ -20,6 +20,7 @@ from ..errors import ConfigError
 from ..results import ResultsWriter, Status, StructureResult
 from ..results.writer import RunHeader
 from .executor import Job, make_executor
+from .job import task_catalogs
 
 log = logging.getLogger(__name__)
 
@@ -125,6 +126,7 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
     start = time.monotonic()
     task_path = Path(task_path)
     task = load_task(task_path)
+    task_catalogs(task)  # every input is checked before any output is touched
     seed = task.seed if options.seed is None else options.seed
     structures = select_structures(task, options.structures)
     names = tuple(s.name for s in structures)

@@ -171,17 +171,31 @@ def _rpy_rates_to_omega(rpy: np.ndarray, rpyd: np.ndarray) -> np.ndarray:
 
 def read_csv(task: Task, spec: CsvSamples) -> Trajectory:
     where = f"{task.source or task.name}: trajectory.csv ({spec.path.name})"
-    header = spec.path.read_text().splitlines()[:1]
-    columns = [c.strip() for c in header[0].split(",")] if header else []
+    try:
+        lines = spec.path.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{where}: cannot read ({exc})") from None
+    columns = [c.strip() for c in lines[0].split(",")] if lines else []
     expected = ["t", "x", "y", "z", "roll", "pitch", "yaw"]
     if columns != expected:
-        raise ConfigError(f"{where}: header must be {','.join(expected)}, got {header[:1]}")
-    try:
-        data = np.loadtxt(spec.path, delimiter=",", skiprows=1, ndmin=2)
-    except ValueError as exc:
-        raise ConfigError(f"{where}: unreadable row ({exc})") from None
-    if data.shape[0] < 3 or data.shape[1] != 7 or not np.all(np.isfinite(data)):
-        raise ConfigError(f"{where}: need at least 3 finite rows of 7 columns")
+        raise ConfigError(f"{where}: header must be {','.join(expected)}, got {lines[:1]}")
+    rows = []
+    for number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        cells = line.split(",")
+        try:
+            values = [float(c) for c in cells]
+        except ValueError:
+            raise ConfigError(f"{where}: row {number}: not a number in {line.strip()!r}") \
+                from None
+        if len(values) != 7 or not np.all(np.isfinite(values)):
+            raise ConfigError(f"{where}: row {number}: need 7 finite numbers, got "
+                              f"{line.strip()!r}")
+        rows.append(values)
+    if len(rows) < 3:
+        raise ConfigError(f"{where}: need at least 3 rows of samples, got {len(rows)}")
+    data = np.array(rows)
     t = data[:, 0]
     if np.any(np.diff(t) <= 0):
         raise ConfigError(f"{where}: column t must increase strictly")

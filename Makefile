@@ -16,8 +16,17 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
+EXAMPLE ?= tasks/planar_pick_place.yaml
+OUT     ?= out
+
 run: $(STAMP)
-	$(BIN)/synth table
+	mkdir -p $(OUT)
+	$(BIN)/synth run $(EXAMPLE) -o $(OUT)/$(basename $(notdir $(EXAMPLE))).h5 --overwrite
+	$(BIN)/synth plot $(OUT)/$(basename $(notdir $(EXAMPLE))).h5 -o $(OUT)/plots
+	$(BIN)/synth export-urdf $(OUT)/$(basename $(notdir $(EXAMPLE))).h5 \
+	    $$($(BIN)/synth show $(OUT)/$(basename $(notdir $(EXAMPLE))).h5 --format json | \
+	       $(BIN)/python -c "import json,sys; print(json.load(sys.stdin)[0]['name'])") \
+	    -o $(OUT)/best.urdf
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -61,16 +61,20 @@ def show(results, fmt, name):
         for n, status, objective in reader.ranking:
             rows.append((n, status, objective, reader.structure(n).message))
         if fmt == "json":
-            click.echo(json.dumps([{"name": n, "status": s, "objective": o, "message": m}
+            click.echo(json.dumps([{"name": n, "status": s,
+                                    "objective": o if math.isfinite(o) else None, "message": m}
                                    for n, s, o, m in rows], indent=2))
         else:
             click.echo(ranking_table(rows))
         return
     detail = _detail(reader.structure(name))
     if fmt == "json":
+        if not math.isfinite(detail["objective"]):
+            detail["objective"] = None
         click.echo(json.dumps(detail, indent=2, default=float))
         return
-    lines = [f"{detail['name']}: {detail['status']}  objective {detail['objective']:.6g}",
+    lines = [f"{detail['name']}: {detail['status']}  objective {detail['objective']:.6g}"
+             if math.isfinite(detail["objective"]) else f"{detail['name']}: {detail['status']}",
              f"  {detail['message']}" if detail["message"] else ""]
     for key, value in detail.get("rho", {}).items():
         lines.append(f"  rho {key:<12} {value: .6f}")

@@ -7,6 +7,12 @@
 Structures come from `enumerate_structures(dof)` (every 2T1R and 3T1R structure; for 3T3R an
 evenly spaced subset of `--limit`), plus the hand-made reference structures of
 `synth_cli.kinematics.examples`. One process, one structure after the other.
+
+Measured 2026-12-12 (2-core shared machine, load ~1, exact Hessian, S = 8, M = 20, N_T = 1000):
+planar_pick_place 11/11 feasible, median 0.86 s (max 1.6); scara_pick_place 36/36 feasible,
+median 1.11 s (max 2.6); handling_3t3r (12 evenly spaced + the industrial 6R) 7/13 feasible,
+median 6.4 s (feasible ones 6-20 s). With `hessian: limited-memory` the industrial 6R takes
+2.4 s, but most enumerated 3T3R structures stall at the iteration cap.
 """
 
 from __future__ import annotations

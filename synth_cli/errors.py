@@ -23,3 +23,11 @@ class SolveError(SynthError, RuntimeError):
 
 class CacheError(SynthError, OSError):
     """A cache entry or results file is unreadable or inconsistent."""
+
+
+def did_you_mean(word, choices) -> str:
+    """' (did you mean X?)' for the closest of `choices`, or ''."""
+    import difflib
+
+    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""

@@ -161,3 +161,12 @@ def test_unwritable_output_folder(tmp_path):
     ro.chmod(0o500)
     code, err = _synth("run", str(TASK), "-o", str(ro / "r.h5"))
     assert code == 2 and "not writable" in err
+
+
+def test_unknown_key_suggests_the_right_one(tmp_path, capsys):
+    task = yaml.safe_load(TASK.read_text())
+    task["payloda"] = task.pop("payload")
+    (tmp_path / "task.yaml").write_text(yaml.safe_dump(task))
+    assert main(["check", str(tmp_path / "task.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "payloda: unknown key (did you mean 'payload'?)" in err and str(tmp_path) in err

@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 
-from ..errors import CatalogError
+from ..errors import CatalogError, did_you_mean
 from ..yamlsafe import load_yaml
 from .schema import (Catalogs, Gear, GearType, LinearDrive, LinearDriveType, Material, Motor,
                      TubeSet)
@@ -105,7 +105,9 @@ def _record(entry, fields, path: Path, what: str, index: int) -> dict:
         raise CatalogError(f"{label}: field 'name': required (a non-empty string)")
     unknown = set(entry) - set(fields) - _TEXT
     if unknown:
-        raise CatalogError(f"{label}: unknown field(s) {', '.join(sorted(unknown))}")
+        first = sorted(unknown)[0]
+        raise CatalogError(f"{label}: unknown field(s) {', '.join(sorted(unknown))}"
+                           f"{did_you_mean(first, [*fields, *_TEXT])}")
     if not str(entry.get("source", "")).strip():
         raise CatalogError(f"{label}: field 'source': required (every entry names its source)")
     out = {"name": name.strip(), "source": str(entry["source"]).strip()}
@@ -183,9 +185,12 @@ def load_linear_drives(path) -> tuple[LinearDrive, ...]:
 def load_tubes(path) -> TubeSet:
     path = Path(path)
     data = _read(path, "*")
-    unknown = set(data) - {"outer_diameters", "wall_thicknesses", "materials"}
+    allowed = ("outer_diameters", "wall_thicknesses", "materials")
+    unknown = set(data) - set(allowed)
     if unknown:
-        raise CatalogError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}")
+        first = sorted(unknown)[0]
+        raise CatalogError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}"
+                           f"{did_you_mean(first, allowed)}")
     sizes = {}
     for key in ("outer_diameters", "wall_thicknesses"):
         raw = data.get(key)

@@ -9,7 +9,7 @@ from typing import Any, Callable
 import numpy as np
 from ..chain import parse_angle
 from ..dof import TaskDoF
-from ..errors import ConfigError
+from ..errors import ConfigError, did_you_mean
 from ..yamlsafe import load_yaml
 from .schema import (BaseRegion, Catalogs, Conditioning, CsvSamples, DriveTrain, Hessian,
                      JointLimits, LinkLengths, ObjectiveWeights, Payload, Profile,
@@ -35,7 +35,8 @@ class _Reader:
         unknown = [k for k in value if k not in allowed]
         if unknown:
             self.fail(f"{key}.{unknown[0]}" if key else str(unknown[0]),
-                      f"unknown key; expected one of {', '.join(allowed)}")
+                      f"unknown key{did_you_mean(unknown[0], allowed)}; expected one of "
+                      f"{', '.join(allowed)}")
         return value
 
     def number(self, value, key: str, lo: float = -math.inf, hi: float = math.inf,

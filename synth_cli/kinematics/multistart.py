@@ -1,4 +1,5 @@
-"""Loop 2 for one structure: screened starts, IPOPT from each, distinct optima, full IK."""
+"""Loop 2 for one structure: screened (or warm) starts, IPOPT from each, distinct optima, full
+IK."""
 
 from __future__ import annotations
 
@@ -15,9 +16,16 @@ from ..task.trajectory import Trajectory, build_trajectory, rot_rpy
 from .ik import BatchKinematics, check_trajectory, trajectory_ik
 from .nlp import Loop2Problem
 from .nominal import NominalLinks
-from .result import (Candidate, KinematicResult, Objectives, ResultStatus, SolverStatus,
-                     StartRecord)
-from .starts import generate_starts
+from .problems import cached_problem
+from .result import (
+    Candidate,
+    KinematicResult,
+    Objectives,
+    ResultStatus,
+    SolverStatus,
+    StartRecord,
+)
+from .starts import generate_starts, warm_starts
 
 log = logging.getLogger(__name__)
 DISTINCT = 1e-4  # optima whose four objective values agree to this (relative) are copies
@@ -25,58 +33,73 @@ DISTINCT = 1e-4  # optima whose four objective values agree to this (relative) a
 
 def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
                trajectory: Trajectory | None = None,
-               links: NominalLinks = NominalLinks()) -> KinematicResult:
+               links: NominalLinks = NominalLinks(),
+               warm_start: tuple[Candidate, ...] = ()) -> KinematicResult:
     """Kinematic dimensional synthesis of one structure; never raises for an infeasible
-    structure (the result says why)."""
+    structure (the result says why).
+
+    The NLP of (structure, task, trajectory) is built once per process and reused (`links`
+    are its parameters). With `warm_start` (earlier candidates of this structure and task),
+    IPOPT starts from their solutions only; `rng` is used only when none of them converges
+    (then the random multistart runs as without warm starts)."""
     t0 = time.perf_counter()
     traj = trajectory if trajectory is not None else build_trajectory(task)
-    problem = Loop2Problem(structure, task, traj, links)
+    problem, kin, build_s = cached_problem(structure, task, traj)
     solver, terms, lbg, ubg = problem.nlp
-    build_s = time.perf_counter() - t0
-    kin = BatchKinematics(problem)
-    starts, drawn = generate_starts(problem, kin, rng, task.solver.starts)
+    lbx, ubx = problem.x_bounds()
+    link_p = links.vector(problem.n)
 
     def result(status, reason, candidates=(), records=()):
         return KinematicResult(structure.name, status, reason, tuple(candidates),
                                tuple(records), build_s, time.perf_counter() - t0)
 
-    if not starts:
-        return result(ResultStatus.INFEASIBLE, f"no start among {drawn} random designs reaches "
-                      f"the first keypoint (trajectory out of reach?)")
-    lbx, ubx = problem.x_bounds()
-    runs: list[tuple[StartRecord, np.ndarray]] = []
-    for st in starts:
-        x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd), lbx, ubx)
-        t_solve = time.perf_counter()
-        sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=st.sign)
-        t_solve = time.perf_counter() - t_solve
-        stats = solver.stats()
-        record = StartRecord(SolverStatus.from_ipopt(stats["return_status"]),
-                             int(stats["iter_count"]), t_solve,
-                             float(sol["f"]), st.sign, st.screened)
-        runs.append((record, np.asarray(sol["x"]).ravel()))
+    def solve(starts) -> list[tuple[StartRecord, np.ndarray]]:
+        runs = []
+        for st in starts:
+            x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
+            t_solve = time.perf_counter()
+            sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg,
+                         p=problem.parameters(links, st.sign))
+            t_solve = time.perf_counter() - t_solve
+            stats = solver.stats()
+            record = StartRecord(SolverStatus.from_ipopt(stats["return_status"]),
+                                 int(stats["iter_count"]), t_solve,
+                                 float(sol["f"]), st.sign, st.screened)
+            runs.append((record, np.asarray(sol["x"]).ravel()))
+        return runs
+
+    runs = solve(warm_starts(problem, warm_start)) if warm_start else []
+    starts, drawn = [], 0
+    if not any(r.status.converged for r, _ in runs):
+        if warm_start:
+            log.info("%s: no warm start converged, random multistart", structure.name)
+        starts, drawn = generate_starts(problem, kin, rng, task.solver.starts)
+        if not starts and not runs:
+            return result(ResultStatus.INFEASIBLE, f"no start among {drawn} random designs "
+                          f"reaches the first keypoint (trajectory out of reach?)")
+        runs += solve(starts)
     records = [r for r, _ in runs]
     converged = sorted((run for run in runs if run[0].status.converged),
                        key=lambda run: run[0].objective)
     if not converged:
         counts = collections.Counter(r.status.value for r in records)
         why = ", ".join(f"{k} x{v}" for k, v in counts.items())
-        screened = "" if starts[0].screened else (
+        screened = "" if not starts or starts[0].screened else (
             f"; no start among {drawn} random designs reached every keypoint inside the "
             f"limits")
         return result(ResultStatus.INFEASIBLE, f"IPOPT found no feasible design from "
-                      f"{len(starts)} starts ({why}){screened}", records=records)
+                      f"{len(runs)} starts ({why}){screened}", records=records)
     # symmetric copies (mirror images, base yaw + 2 pi) share all objective values
     distinct: list[tuple[StartRecord, np.ndarray]] = []
     seen: list[np.ndarray] = []
     for rec, x in converged:
-        values = np.array([float(v) for v in terms(x)[:4]])
+        values = np.array([float(v) for v in terms(x, link_p)[:4]])
         if not any(np.all(np.abs(values - v) <= DISTINCT * (1 + np.abs(v))) for v in seen):
             distinct.append((rec, x))
             seen.append(values)
     candidates, rejected = [], []
     for rec, x in distinct:
-        cand = _candidate(problem, kin, terms, rec, x)
+        cand = _candidate(problem, kin, terms, rec, x, links)
         if cand.check.ok:
             candidates.append(cand)
         else:
@@ -90,10 +113,10 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
 
 
 def _candidate(problem: Loop2Problem, kin: BatchKinematics, terms, rec: StartRecord,
-               x: np.ndarray) -> Candidate:
+               x: np.ndarray, links: NominalLinks) -> Candidate:
     rho, centre, kq, kqd, kqdd = problem.unpack(x)
     rho = np.clip(rho, problem.rho_lo, problem.rho_hi)  # IPOPT relaxes bounds by ~1e-8
-    x = problem.pack(rho, centre, kq, kqd, kqdd)
+    x = problem.pack(rho, centre, kq, kqd, kqdd, links)
     q, qd, qdd, js = trajectory_ik(problem, kin, rho, kq, kqd, kqdd)
     # move each joint's zero so that its window is the task's [lo, hi]
     shift = centre - (problem.q_lo + problem.q_hi) / 2
@@ -102,7 +125,7 @@ def _candidate(problem: Loop2Problem, kin: BatchKinematics, terms, rec: StartRec
     shift = np.where([isinstance(j.offset, float) for j in problem.chain.joints], shift, 0.0)
     q = q - shift
     check = check_trajectory(problem, kin, rho, q, qd, js, rec.det_sign, shift)
-    effort, size, velocity, cond, total = (float(v) for v in terms(x))
+    effort, size, velocity, cond, total = (float(v) for v in terms(x, links.vector(problem.n)))
     names = problem.chain.params
     rho_named = tuple(zip(names, (float(v) for v in rho)))
     values = dict(rho_named)

@@ -6,7 +6,8 @@ pose (position rows / L, orientation as tan(theta/2) u), J qd = xd, J qdd + Jd q
 orientation error below 120 degrees, the conditioning bound mu >= mu_min with
 mu = sign det(Js) / (|Js|_F^2 / n)^(n/2) (Js: task rows, translational rows / L; sign fixed per
 start, so all keypoints stay on one branch), and a Hermite step bound between consecutive
-keypoints. The sign is the NLP parameter.
+keypoints. The NLP parameters are the sign and the nominal link model (`NominalLinks.vector`:
+tube densities and drive masses), so one NLP serves every round of the pipeline.
 
 Joint limits are travel ranges: where a joint's range sits is a design choice (how the drive
 is mounted), so each joint has a decision variable c (the centre of its window) and
@@ -77,9 +78,8 @@ def _param_kinds(structure: Structure) -> dict[str, str]:
 class Loop2Problem:
     """Everything of loop 2 that depends only on (structure, task): chain, bounds, the NLP."""
 
-    def __init__(self, structure: Structure, task: Task, traj: Trajectory,
-                 links: NominalLinks = NominalLinks()):
-        self.structure, self.task, self.traj, self.links = structure, task, traj, links
+    def __init__(self, structure: Structure, task: Task, traj: Trajectory):
+        self.structure, self.task, self.traj = structure, task, traj
         b = task.base
         free = lambda rng, name, value: name if rng[0] < rng[1] else value  # noqa: E731
         base = Placement(x=free(b.x_m, "base_x", b.x_m[0]), y=free(b.y_m, "base_y", b.y_m[0]),
@@ -196,16 +196,25 @@ class Loop2Problem:
         tau = self.model.invdyn(q, qd, qdd, rho, ca.DM(self.task.gravity_m_s2), delta)
         return ca.vertcat(*eq), ori, mu, tau, cond_index
 
+    def parameters(self, links: NominalLinks, sign: int) -> np.ndarray:
+        """The NLP's p: the determinant sign, then the nominal link model."""
+        return np.concatenate([[float(sign)], links.vector(self.n)])
+
+    def _delta(self, rho, centre, links):
+        pay = self.task.payload
+        return nominal_delta(self.chain, rho, pay.mass_kg, pay.com_m, pay.inertia_kgm2, links,
+                             travel_shift=centre - ca.DM((self.q_lo + self.q_hi) / 2))
+
     @cached_property
     def nlp(self):
-        """(solver, objective-terms function, lbg, ubg) built once."""
+        """(solver, objective-terms function (x, links) -> effort, size, velocity, cond,
+        total; lbg, ubg) built once; solver p = `parameters(links, sign)`."""
         n, m, nr = self.n, self.m, self.chain.n_rho
         x = ca.SX.sym("x", nr + n + 4 * n * m)
         sign = ca.SX.sym("sign")
+        links = ca.SX.sym("links", 2 * n)
         rho, centre = x[:nr], x[nr:nr + n]
-        pay = self.task.payload
-        delta = nominal_delta(self.chain, rho, pay.mass_kg, pay.com_m, pay.inertia_kgm2,
-                              self.links)
+        delta = self._delta(rho, centre, links)
         qs, qds, qdds, taus = self.split(x)
         eqs, oris, mus, steps, windows = [], [], [], [], []
         effort = velocity = cond = lifted = 0
@@ -253,9 +262,9 @@ class Loop2Problem:
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         solver = ca.nlpsol(f"loop2_{self.structure.name}", "ipopt",
-                           {"x": x, "p": sign, "f": total, "g": g}, opts)
-        terms = ca.Function("terms", [x], [effort, size, velocity, cond / m,
-                                           objective(effort, cond)])
+                           {"x": x, "p": ca.vertcat(sign, links), "f": total, "g": g}, opts)
+        terms = ca.Function("terms", [x, links], [effort, size, velocity, cond / m,
+                                                  objective(effort, cond)])
         return solver, terms, lbg, ubg
 
     @property
@@ -277,20 +286,21 @@ class Loop2Problem:
 
     @cached_property
     def _tau_map(self) -> ca.Function:
-        s, pay = self.model.sym, self.task.payload
-        delta = nominal_delta(self.chain, s.rho, pay.mass_kg, pay.com_m, pay.inertia_kgm2,
-                              self.links)
+        s = self.model.sym
+        centre, links = ca.SX.sym("c", self.n), ca.SX.sym("links", 2 * self.n)
+        delta = self._delta(s.rho, centre, links)
         tau = self.model.invdyn(s.q, s.qd, s.qdd, s.rho, ca.DM(self.task.gravity_m_s2), delta)
-        return ca.Function("tau", [s.q, s.qd, s.qdd, s.rho], [tau]).map(self.m)
+        return ca.Function("tau", [s.q, s.qd, s.qdd, s.rho, centre, links], [tau]).map(
+            self.m, [False] * 3 + [True] * 3, [False])
 
     @property
     def half_range(self) -> np.ndarray:
         """Half the usable travel of each joint (the task's range less the margins)."""
         return (1 - 2 * JOINT_MARGIN) * (self.q_hi - self.q_lo) / 2
 
-    def pack(self, rho, centre, q, qd, qdd) -> np.ndarray:
-        """The NLP vector; the lifted torques are computed from the rest."""
-        tau = np.asarray(self._tau_map(q.T, qd.T, qdd.T, np.tile(rho[:, None], (1, self.m)))).T
+    def pack(self, rho, centre, q, qd, qdd, links: NominalLinks) -> np.ndarray:
+        """The NLP vector; the lifted torques are computed from the rest (with `links`)."""
+        tau = np.asarray(self._tau_map(q.T, qd.T, qdd.T, rho, centre, links.vector(self.n))).T
         tau = np.where(np.isfinite(tau), tau, 0.0) / self.task.objective.effort_reference_nm
         blocks = np.concatenate([q, qd / self.v_ref, qdd / self.a_ref, tau], axis=1)
         return np.concatenate([rho, centre, blocks.ravel()])

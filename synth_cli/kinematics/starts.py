@@ -131,3 +131,27 @@ def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.
     spare = [s for s in spare if np.isfinite(s.violation)]
     spare.sort(key=lambda s: s.violation)
     return spare[:FALLBACK_STARTS], drawn
+
+
+def warm_starts(problem: Loop2Problem, candidates) -> list[Start]:
+    """Starts at earlier candidates' solutions (round 2 and 3 of the pipeline): rho, and at the
+    keypoints q, qd, qdd of the candidate's trajectory in the problem's joint coordinates (the
+    candidate's chain holds the window shift c - mid in its joint offsets, q = q_cand + shift),
+    the window centres c and the determinant sign. The lifted torques follow from the current
+    link model in `Loop2Problem.pack`."""
+    mid = (problem.q_lo + problem.q_hi) / 2
+    idx = problem.kp.index
+    out = []
+    for cand in candidates:
+        if cand.chain.params != problem.chain.params or cand.q.shape[1] != problem.n:
+            raise ValueError(f"warm start from {cand.chain.name} does not fit "
+                             f"{problem.chain.name}")
+        numeric = np.array([isinstance(j.offset, float) for j in problem.chain.joints])
+        shift = np.array([c.offset - p.offset if ok else 0.0 for c, p, ok in
+                          zip(cand.chain.joints, problem.chain.joints, numeric)])
+        q = cand.q[idx] + shift
+        # a joint whose offset is a free parameter keeps its coordinates (no shift was made)
+        centre = np.where(numeric, shift + mid, (q.max(axis=0) + q.min(axis=0)) / 2)
+        out.append(Start(cand.rho_vector.copy(), centre, q, cand.qd[idx].copy(),
+                         cand.qdd[idx].copy(), int(cand.start.det_sign), True, 0.0))
+    return out

@@ -1,0 +1,70 @@
+"""The in-process cache of loop-2 problems: the NLP (SX graph, nlpsol, bounds) and the batched
+kinematics of one (structure, task, trajectory) are built once and reused by every round.
+
+The key is the structure's name and a SHA-256 of everything the problem depends on: the
+structure record, the task's content except what loop 2 never reads (name, source, seed,
+catalogs, drive-train settings), and the trajectory samples (times, poses, twists). The
+nominal link model is not in the key: it is an NLP parameter. Bounded LRU (MAX_PROBLEMS).
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import hashlib
+import threading
+import time
+
+import numpy as np
+
+from ..structures import Structure
+from ..task.schema import Task
+from ..task.trajectory import Trajectory
+from .ik import BatchKinematics
+from .nlp import Loop2Problem
+
+MAX_PROBLEMS = 4  # a worker runs one structure at a time; a 3T3R NLP holds ~100 MB
+
+_cache: collections.OrderedDict[tuple[str, str], tuple[Loop2Problem, BatchKinematics]] = \
+    collections.OrderedDict()
+_lock = threading.Lock()
+
+
+def problem_key(structure: Structure, task: Task, traj: Trajectory) -> tuple[str, str]:
+    loop2_task = dataclasses.replace(task, name="", source=None, seed=0,
+                                     catalogs=type(task.catalogs)(),
+                                     drivetrain=type(task.drivetrain)())
+    h = hashlib.sha256(repr(structure).encode())
+    h.update(repr(loop2_task).encode())
+    for a in (traj.t_s, traj.position_m, traj.rotation, traj.twist, traj.twist_rate):
+        a = np.ascontiguousarray(a, dtype=float)
+        h.update(repr(a.shape).encode())
+        h.update(a.tobytes())
+    return structure.name, h.hexdigest()
+
+
+def cached_problem(structure: Structure, task: Task, traj: Trajectory
+                   ) -> tuple[Loop2Problem, BatchKinematics, float]:
+    """(problem with its NLP built, its batched kinematics, build time in s: 0 on a hit)."""
+    key = problem_key(structure, task, traj)
+    with _lock:
+        hit = _cache.get(key)
+        if hit is not None:
+            _cache.move_to_end(key)
+            return hit[0], hit[1], 0.0
+    t0 = time.perf_counter()
+    problem = Loop2Problem(structure, task, traj)
+    problem.nlp  # noqa: B018 - build the SX graph and the solver now
+    kin = BatchKinematics(problem)
+    build_s = time.perf_counter() - t0
+    with _lock:
+        _cache[key] = (problem, kin)
+        _cache.move_to_end(key)
+        while len(_cache) > MAX_PROBLEMS:
+            _cache.popitem(last=False)
+    return problem, kin, build_s
+
+
+def clear() -> None:
+    with _lock:
+        _cache.clear()

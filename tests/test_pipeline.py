@@ -36,7 +36,8 @@ def digest(path) -> dict:
         out["task"] = f["task"][()]
         for name, g in f["structures"].items():
             attrs = {k: (v.tolist() if isinstance(v, np.ndarray) else v)
-                     for k, v in g.attrs.items() if not k.startswith("time_")}
+                     for k, v in g.attrs.items()
+                     if not k.startswith("time_") and k not in ("attempts", "sha256")}
             arrays = {}
             g.visititems(lambda k, d: arrays.__setitem__(k, _value(d[()]))
                          if isinstance(d, h5py.Dataset) else None)
@@ -239,3 +240,32 @@ def test_plot_writes_pngs(reference, tmp_path):
     files = sorted(p.name for p in (tmp_path / "plots").glob("*.png"))
     assert "ranking.png" in files and len(files) >= 5
     assert all((tmp_path / "plots" / f).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for f in files)
+
+
+def _worker_pids(parent: int) -> list[int]:
+    """Worker processes of a `synth run --workers N` (spawned children, not the tracker)."""
+    out = subprocess.run(["ps", "-ww", "-o", "pid=,args=", "--ppid", str(parent)], capture_output=True,
+                         text=True).stdout
+    return [int(line.split()[0]) for line in out.splitlines()
+            if "spawn_main" in line and "resource_tracker" not in line]
+
+
+def test_killed_worker_costs_nothing(reference, tmp_path):
+    """A worker killed mid-run: its structure is rerun, the results equal the reference."""
+    out = tmp_path / "w.h5"
+    cmd = [*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES, "--workers", "2",
+           "--no-progress", "--cache", str(tmp_path / "cache")]
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "TMPDIR": str(tmp)})
+    # a structure is running (its marker file exists) on one of the two workers
+    assert _wait_for(lambda: any(tmp.glob("synth-jobs-*/*.running")) or proc.poll() is not None)
+    victims = _worker_pids(proc.pid)
+    assert victims and proc.poll() is None
+    os.kill(victims[0], signal.SIGKILL)
+    _, err = proc.communicate(timeout=600)
+    assert proc.returncode == 0, err
+    assert digest(out) == digest(reference)
+    attempts = [ResultsReader(out).structure(n).attempts for n in NAMES.split(",")]
+    assert max(attempts) == 2, attempts

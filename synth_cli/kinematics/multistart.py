@@ -53,7 +53,7 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         return KinematicResult(structure.name, status, reason, tuple(candidates),
                                tuple(records), build_s, time.perf_counter() - t0)
 
-    def solve(starts) -> list[tuple[StartRecord, np.ndarray]]:
+    def solve(starts, solver=solver) -> list[tuple[StartRecord, np.ndarray]]:
         runs = []
         for st in starts:
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
@@ -68,7 +68,7 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
             runs.append((record, np.asarray(sol["x"]).ravel()))
         return runs
 
-    runs = solve(warm_starts(problem, warm_start)) if warm_start else []
+    runs = solve(warm_starts(problem, warm_start), problem.warm_solver) if warm_start else []
     starts, drawn = [], 0
     if not any(r.status.converged for r, _ in runs):
         if warm_start:

@@ -38,6 +38,8 @@ JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the lim
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
 LENGTH_KEYS = ("a", "b", "d")
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
+# IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations)
+WARM_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
 
 
 def mu_bound(kappa: float, n: int) -> float:
@@ -261,11 +263,25 @@ class Loop2Problem:
                 "ipopt.sb": "yes", "print_time": False,
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
-        solver = ca.nlpsol(f"loop2_{self.structure.name}", "ipopt",
-                           {"x": x, "p": ca.vertcat(sign, links), "f": total, "g": g}, opts)
+        spec = {"x": x, "p": ca.vertcat(sign, links), "f": total, "g": g}
+        solver = ca.nlpsol(f"loop2_{self.structure.name}", "ipopt", spec, opts)
+        self._spec = (spec, opts)
         terms = ca.Function("terms", [x, links], [effort, size, velocity, cond / m,
                                                   objective(effort, cond)])
         return solver, terms, lbg, ubg
+
+    @cached_property
+    def warm_solver(self) -> ca.Function:
+        """The same NLP for starts at an earlier optimum: a small initial barrier parameter
+        and bound push, so IPOPT does not first push the iterate into the interior. It shares
+        the cold solver's derivative functions (0.1 s instead of a second Hessian build)."""
+        solver = self.nlp[0]
+        spec, opts = self._spec
+        opts = dict(opts, **WARM_IPOPT, grad_f=solver.get_function("nlp_grad_f"),
+                    jac_g=solver.get_function("nlp_jac_g"))
+        if self.exact_hessian:
+            opts["hess_lag"] = solver.get_function("nlp_hess_l")
+        return ca.nlpsol(f"loop2_{self.structure.name}_warm", "ipopt", spec, opts)
 
     @property
     def exact_hessian(self) -> bool:

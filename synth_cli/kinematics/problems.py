@@ -23,7 +23,7 @@ from ..task.trajectory import Trajectory
 from .ik import BatchKinematics
 from .nlp import Loop2Problem
 
-MAX_PROBLEMS = 4  # a worker runs one structure at a time; a 3T3R NLP holds ~100 MB
+MAX_PROBLEMS = 2  # a worker runs one structure at a time; a 6-joint NLP holds ~150 MB
 
 _cache: collections.OrderedDict[tuple[str, str], tuple[Loop2Problem, BatchKinematics]] = \
     collections.OrderedDict()

@@ -2,8 +2,12 @@
 
     loop 2 (IPOPT) -> K kinematic candidates
     for each candidate: regressor stack (cached) -> loop 3 (GA) -> best drive train and tubes
-    update loop 2's nominal link model with the selected drives and tubes; repeat (at most
+    update loop 2's nominal link model with the selected drives and tubes (per joint: drive
+    masses, tube densities); solve loop 2 again warm-started from the previous round's
+    candidates (the NLP is built once, the links are its parameters); repeat (at most
     MAX_ROUNDS rounds) until the selection no longer changes
+
+Timings: "loop2" is loop 2 over all rounds, "loop2_warm" the part spent in rounds 2 and 3.
 
 Never raises: every failure becomes a StructureResult with status and reason.
 """
@@ -83,18 +87,27 @@ def _margins(design, n: int) -> dict[str, np.ndarray]:
     return out
 
 
+def _lightest_tube_kg_m(space) -> float:
+    """Linear density of the lightest tube in the catalog (wall thinner than the radius)."""
+    od = np.asarray(space.catalogs.tubes.outer_diameters_m, dtype=float)[:, None] / 2
+    wall = np.asarray(space.catalogs.tubes.wall_thicknesses_m, dtype=float)[None, :]
+    area = np.where(wall < od, np.pi * (od**2 - np.maximum(od - wall, 0.0) ** 2), np.inf)
+    return float(space.density_kg_m3 * area.min()) if np.isfinite(area.min()) else 0.0
+
+
 def _nominal_links(design, space, links_cls):
-    """Loop 2's nominal model from a selected design: mean drive mass, mean tube density."""
+    """Loop 2's nominal model from a selected design, per joint: the drive mass (motor and
+    transmission) of each joint and the linear density (tube mass / tube length) of each link;
+    links without a tube (shorter than 1 mm at this design) get the catalog's lightest tube."""
     x = np.asarray([design.genome])
     drives = space.drive_properties(x)
-    tubes = space.tube_properties(x) if space.tube_links else None
-    joint_mass = float(np.mean(drives["mass"][1:])) if space.n > 1 else 0.0
-    if tubes is not None and "mass" in tubes:
-        lengths = np.array([space.geometry.tube_length(i) for i in space.tube_links])
-        lam = float(np.sum(tubes["mass"][:, 0]) / max(np.sum(lengths), 1e-9))
-    else:
-        lam = links_cls().mass_per_length_kg_m
-    return links_cls(mass_per_length_kg_m=lam, joint_mass_kg=joint_mass)
+    lam = np.full(space.n, _lightest_tube_kg_m(space))
+    if space.tube_links:
+        tubes = space.tube_properties(x)
+        for k, i in enumerate(space.tube_links):
+            lam[i] = tubes["mass"][k, 0] / space.geometry.tube_length(i)
+    return links_cls(mass_per_length_kg_m=tuple(float(v) for v in lam),
+                     joint_mass_kg=tuple(float(v) for v in drives["mass"][:, 0]))
 
 
 def _score(design) -> float:
@@ -148,7 +161,12 @@ def _run(spec) -> StructureResult:
     selection, best, kin = None, None, None
     rounds = 0
     for rounds in range(1, MAX_ROUNDS + 1):
-        kin = timed("loop2", synthesize, structure, task, rng_kin, trajectory=traj, links=links)
+        t_loop2 = time.perf_counter()
+        kin = timed("loop2", synthesize, structure, task, rng_kin, trajectory=traj, links=links,
+                    warm_start=kin.candidates if kin is not None else ())
+        if rounds > 1:
+            timings["loop2_warm"] = (timings.get("loop2_warm", 0.0)
+                                     + time.perf_counter() - t_loop2)
         if not kin.feasible:
             if best is None:
                 return StructureResult(structure.name, Status.INFEASIBLE,

@@ -8,6 +8,12 @@ Structures come from `enumerate_structures(dof)` (every 2T1R and 3T1R structure;
 evenly spaced subset of `--limit`), plus the hand-made reference structures of
 `synth_cli.kinematics.examples`. One process, one structure after the other.
 
+With `--rounds 3` each structure also runs the pipeline's rounds 2 and 3: loop 2 again with
+per-joint nominal links (round 2: drives ROUND2_DRIVE_KG, tubes ROUND2_TUBE_KG_M, like a
+catalog selection; round 3: the same +-5 %), warm-started from the previous round's
+candidates, on the cached NLP; printed as "warm" (both rounds together) with their IPOPT
+iterations, beside round 1's.
+
 Measured 2026-12-12 (2-core shared machine, load ~1, exact Hessian, S = 8, M = 20, N_T = 1000):
 planar_pick_place 11/11 feasible, median 0.86 s (max 1.6); scara_pick_place 36/36 feasible,
 median 1.11 s (max 2.6); handling_3t3r (12 evenly spaced + the industrial 6R) 7/13 feasible,
@@ -26,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from synth_cli.dof import TaskDoF
-from synth_cli.kinematics import examples, synthesize
+from synth_cli.kinematics import NominalLinks, examples, synthesize
 from synth_cli.task import build_trajectory, load_task
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -51,7 +57,35 @@ def structures_for(dof: TaskDoF, limit: int | None):
     return found + listed
 
 
-def run_task(path: Path, limit: int | None, names: list[str] | None):
+ROUND2_DRIVE_KG = (2.0, 0.5)  # drive masses from joint 1 to joint n (linear in between)
+ROUND2_TUBE_KG_M = (1.6, 0.6)
+
+
+def round_links(n: int, k: int) -> NominalLinks:
+    """Links of round k >= 2 (see the module docstring)."""
+    f = 1.0 if k == 2 else 1.0 + 0.05 * np.cos(np.arange(n))
+    return NominalLinks(tuple(np.linspace(*ROUND2_TUBE_KG_M, n) * f),
+                        tuple(np.linspace(*ROUND2_DRIVE_KG, n) / f))
+
+
+def later_rounds(structure, task, traj, result, rounds: int) -> dict:
+    """Rounds 2..rounds, warm-started; time, iterations, best objectives, fallbacks."""
+    t0, its, best, fallbacks = time.perf_counter(), 0, [], 0
+    for k in range(2, rounds + 1):
+        if not result.feasible:
+            break
+        n = len(structure.joints)
+        previous = result.candidates
+        result = synthesize(structure, task, np.random.default_rng(k), trajectory=traj,
+                            links=round_links(n, k), warm_start=previous)
+        its += sum(s.iterations for s in result.starts)
+        fallbacks += len(result.starts) > len(previous)
+        best.append(result.candidates[0].objectives.total if result.feasible else None)
+    return {"warm_s": time.perf_counter() - t0, "warm_iterations": its, "warm_best": best,
+            "warm_fallbacks": fallbacks}
+
+
+def run_task(path: Path, limit: int | None, names: list[str] | None, rounds: int = 1):
     task = load_task(path)
     traj = build_trajectory(task)
     rows = []
@@ -62,6 +96,7 @@ def run_task(path: Path, limit: int | None, names: list[str] | None):
         result = synthesize(structure, task, np.random.default_rng([task.seed, i]),
                             trajectory=traj)
         elapsed = time.perf_counter() - t0
+        warm = later_rounds(structure, task, traj, result, rounds) if rounds > 1 else {}
         best = result.candidates[0].objectives if result.candidates else None
         rows.append({"structure": structure.name, "time_s": elapsed,
                      "build_s": result.build_time_s, "status": result.status.value,
@@ -70,20 +105,33 @@ def run_task(path: Path, limit: int | None, names: list[str] | None):
                      "best_total": best.total if best else None,
                      "best_effort_n2m2": best.effort_n2m2 if best else None,
                      "best_size_m": best.size_m if best else None,
-                     "reason": result.reason})
+                     "iterations": sum(s.iterations for s in result.starts),
+                     "reason": result.reason, **warm})
         r = rows[-1]
+        later = (f" | warm {r['warm_s']:5.2f} s, {r['warm_iterations']} it vs "
+                 f"{r['iterations']}" + (f", {r['warm_fallbacks']} fallbacks"
+                                         if r["warm_fallbacks"] else "")
+                 if warm and result.feasible else "")
         print(f"  {r['structure']:<14} {r['time_s']:6.2f} s (build {r['build_s']:4.2f})"
               f"  {r['status']:<10} {r['converged']}/{r['starts']} converged, "
               f"{r['candidates']} candidates"
-              + (f", best {r['best_total']:.4f}" if best else f": {r['reason']}"), flush=True)
+              + (f", best {r['best_total']:.4f}" if best else f": {r['reason']}") + later,
+              flush=True)
     times = [r["time_s"] for r in rows]
     summary = {"task": task.name, "dof": task.dof.value, "structures": len(rows),
                "feasible": sum(r["status"] == "feasible" for r in rows),
                "median_s": statistics.median(times), "max_s": max(times),
                "total_s": sum(times)}
+    warm_times = [r["warm_s"] for r in rows if r.get("warm_best")]
+    if warm_times:
+        summary.update(warm_median_s=statistics.median(warm_times), warm_max_s=max(warm_times),
+                       warm_total_s=sum(warm_times))
     print(f"{task.name}: {summary['feasible']}/{summary['structures']} feasible, median "
           f"{summary['median_s']:.2f} s, max {summary['max_s']:.2f} s, total "
-          f"{summary['total_s']:.1f} s", flush=True)
+          f"{summary['total_s']:.1f} s" + (
+              f"; rounds 2-{rounds} (feasible ones) median {summary['warm_median_s']:.2f} s, "
+              f"max {summary['warm_max_s']:.2f} s, total {summary['warm_total_s']:.1f} s"
+              if warm_times else ""), flush=True)
     return summary, rows
 
 
@@ -93,12 +141,14 @@ def main():
     parser.add_argument("--limit", type=int, default=12,
                         help="structures per task at most, evenly spaced (default 12)")
     parser.add_argument("--structure", action="append", help="only these structure names")
+    parser.add_argument("--rounds", type=int, default=1,
+                        help="also run the pipeline's warm rounds 2..ROUNDS (default 1: none)")
     parser.add_argument("--json", type=Path, help="write the timings here")
     args = parser.parse_args()
     out = []
     for task in args.task or [str(ROOT / t) for t in TASKS]:
         print(f"== {task}", flush=True)
-        summary, rows = run_task(Path(task), args.limit, args.structure)
+        summary, rows = run_task(Path(task), args.limit, args.structure, args.rounds)
         out.append({"summary": summary, "rows": rows})
     if args.json:
         args.json.write_text(json.dumps(out, indent=1))

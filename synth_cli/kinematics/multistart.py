@@ -17,14 +17,8 @@ from .ik import BatchKinematics, check_trajectory, trajectory_ik
 from .nlp import Loop2Problem
 from .nominal import NominalLinks
 from .problems import cached_problem
-from .result import (
-    Candidate,
-    KinematicResult,
-    Objectives,
-    ResultStatus,
-    SolverStatus,
-    StartRecord,
-)
+from .result import (Candidate, KinematicResult, Objectives, ResultStatus, SolverStatus,
+                     StartRecord)
 from .starts import generate_starts, warm_starts
 
 log = logging.getLogger(__name__)

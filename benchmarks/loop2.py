@@ -19,6 +19,11 @@ planar_pick_place 11/11 feasible, median 0.86 s (max 1.6); scara_pick_place 36/3
 median 1.11 s (max 2.6); handling_3t3r (12 evenly spaced + the industrial 6R) 7/13 feasible,
 median 6.4 s (feasible ones 6-20 s). With `hessian: limited-memory` the industrial 6R takes
 2.4 s, but most enumerated 3T3R structures stall at the iteration cap.
+
+Measured with `--limit 6 --rounds 3` (planar, scara) and `--limit 4 --rounds 3` (3T3R), same
+machine: round 1 median 1.08 / 1.00 / 6.5 s per structure (planar / scara / 3T3R), rounds 2
+and 3 together median 0.16 / 0.10 / 2.4 s (max 0.34 / 0.21 / 3.3 s), IPOPT iterations of
+rounds 2-3 about 5-20 % of round 1's (e.g. X6RRRRRR 61 vs 242, S3PRP2 10 vs 601).
 """
 
 from __future__ import annotations

@@ -174,3 +174,31 @@ def test_writer_killed_mid_write_leaves_no_entry(tmp_path):
     s = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)
     assert not s.from_cache
     assert regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path).from_cache
+
+
+def test_joint_offsets_share_one_compiled_function():
+    """Candidates of one structure differ in their joint offsets: the stack moves them into q,
+    equals direct inverse dynamics of the offset chain, and reuses one compiled function."""
+    from dataclasses import replace as dc_replace
+
+    from synth_cli.regressors import stack as stack_module
+    from synth_cli.robots import reference_chain, reference_delta
+    from synth_cli.symbolic import build_model, compiled
+
+    base_chain = reference_chain("industrial")
+    rng = np.random.default_rng(5)
+    delta = reference_delta("industrial")
+    q, qd, qdd = rng.uniform(-1, 1, (3, 50, 6))
+    g = np.array([0.0, 0.3, -9.8])
+    before = stack_module._wrench_function.cache_info().currsize
+    for k in range(3):
+        joints = tuple(dc_replace(j, offset=float(rng.uniform(-1, 1))) for j in base_chain.joints)
+        chain = dc_replace(base_chain, joints=joints)
+        rho = np.array(chain.rho_vector())
+        st = stack_module.compute_stack(chain, rho, q, qd, qdd, g)
+        model = build_model(chain)
+        tau = compiled(model.invdyn)(q, qd, qdd, rho, g, delta)
+        np.testing.assert_allclose(st.torques(delta), tau, atol=1e-9 * np.abs(tau).max())
+        w = compiled(model.wrench)(q, qd, qdd, rho, g, delta)
+        np.testing.assert_allclose(st.wrenches(delta), w, atol=1e-9 * np.abs(w).max())
+    assert stack_module._wrench_function.cache_info().currsize <= before + 1

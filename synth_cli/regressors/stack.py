@@ -11,7 +11,7 @@ drive-train or link-geometry candidate then costs a matrix product,
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import casadi as ca
@@ -133,14 +133,28 @@ def _wrench_function(chain: Chain):
     return compiled(_model(chain).wrench_regressor)
 
 
+def canonical(chain: Chain) -> tuple[Chain, np.ndarray]:
+    """(chain with numeric joint offsets moved out and no nominal values, the offsets).
+
+    The regressors of `chain` at q equal those of the canonical chain at q + offsets, so all
+    candidates of a structure (loop 2 shifts the offsets per candidate) share one model and
+    one compiled function (in this process and, through the code cache, across processes)."""
+    shift = np.array([j.offset if isinstance(j.offset, float) else 0.0 for j in chain.joints])
+    joints = tuple(replace(j, offset=0.0) if isinstance(j.offset, float) else j
+                   for j in chain.joints)
+    return Chain(chain.name, joints, base=chain.base, ee=chain.ee), shift
+
+
 def compute_stack(chain: Chain, rho, q, qd, qdd, gravity, t=None,
                   wrenches: bool = True) -> RegressorStack:
     """Compute the stacks without any cache (one compiled evaluation per regressor)."""
     rho, g, t, (q, qd, qdd) = _arrays(chain, rho, q, qd, qdd, gravity, t)
-    model = _model(chain)
+    chain0, shift = canonical(chain)
+    model = _model(chain0)
     base = identify_base_parameters(model, rho, gravity=g, **IDENTIFY)
-    phi_beta = _base_function(chain, base.independent)(q, qd, qdd, rho, g)
+    q0 = q + shift
+    phi_beta = _base_function(chain0, base.independent)(q0, qd, qdd, rho, g)
     phi_beta = phi_beta.reshape(q.shape[0], chain.n, base.n_beta)   # (N, n) when n_beta = 1
-    phi_w = _wrench_function(chain)(q, qd, qdd, rho, g) if wrenches else None
+    phi_w = _wrench_function(chain0)(q0, qd, qdd, rho, g) if wrenches else None
     return RegressorStack(chain, rho, g, t, q, qd, qdd, base, phi_beta, phi_w,
                           stack_key(chain, rho, q, qd, qdd, g, t, wrenches))

@@ -116,6 +116,14 @@ def _score(design) -> float:
     return best.mass_kg if design.objectives[0].value == "mass" else float(best.energy_j)
 
 
+def _note_stage(path: Path, stage: str) -> None:
+    """The current stage of a running structure, for the progress display (best effort)."""
+    try:
+        path.write_text(stage)
+    except OSError:
+        pass
+
+
 def run_structure(spec) -> StructureResult:
     """The job of one structure (spec: pipeline.run.JobSpec)."""
     try:
@@ -126,6 +134,9 @@ def run_structure(spec) -> StructureResult:
         log.debug("structure %s failed:\n%s", spec.structure, traceback.format_exc())
         return StructureResult(spec.structure, Status.FAILED,
                                message=f"{type(exc).__name__}: {exc}")
+    finally:
+        if spec.status_dir:
+            (Path(spec.status_dir) / spec.structure).unlink(missing_ok=True)
 
 
 def _run(spec) -> StructureResult:
@@ -137,8 +148,12 @@ def _run(spec) -> StructureResult:
 
     timings: dict[str, float] = {}
 
+    status = Path(spec.status_dir) / spec.structure if spec.status_dir else None
+
     def timed(stage, fn, *a, **k):
         t0 = time.perf_counter()
+        if status is not None:
+            _note_stage(status, stage)
         try:
             return fn(*a, **k)
         finally:

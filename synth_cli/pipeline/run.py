@@ -47,6 +47,7 @@ class JobSpec:
     structure: str
     seed: int
     cache: str | None
+    status_dir: str | None = None  # where a job notes its current stage (progress display)
 
 
 @dataclass
@@ -119,6 +120,30 @@ def default_job() -> Callable[[JobSpec], StructureResult]:
     return run_structure
 
 
+class _StageWatcher:
+    """Shows the stage of every running structure in the progress bar's postfix."""
+
+    def __init__(self, bar, folder: Path, interval_s: float = 0.5):
+        import threading
+
+        self.bar, self.folder = bar, folder
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, args=(interval_s,), daemon=True)
+        self._thread.start()
+
+    def _loop(self, interval_s: float) -> None:
+        while not self._stop.wait(interval_s):
+            try:
+                running = sorted((p.name, p.read_text()) for p in self.folder.iterdir())
+            except OSError:
+                continue
+            self.bar.set_postfix_str(", ".join(f"{n}: {s}" for n, s in running), refresh=True)
+
+    def stop(self) -> None:
+        self._stop.set()
+        self._thread.join(2.0)
+
+
 def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult] | None = None,
         progress_factory=None) -> RunSummary:
     from ..task import build_trajectory, load_task
@@ -143,12 +168,18 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
     todo = [n for n in names if n not in done]
     raw_text = task_path.read_text()
     job = job or default_job()
-    jobs = [Job(n, job, JobSpec(task_text=raw_text, task_path=str(task_path.resolve()),
-                                structure=n, seed=seed,
-                                cache=str(options.cache) if options.cache else None))
-            for n in todo]
     bar = progress_factory(total=len(names), initial=len(names) - len(todo)) \
         if progress_factory else None
+    status_dir = None
+    if bar is not None:
+        status_dir = writer.parts / ".status"
+        status_dir.mkdir(exist_ok=True)
+    jobs = [Job(n, job, JobSpec(task_text=raw_text, task_path=str(task_path.resolve()),
+                                structure=n, seed=seed,
+                                cache=str(options.cache) if options.cache else None,
+                                status_dir=str(status_dir) if status_dir else None))
+            for n in todo]
+    watcher = _StageWatcher(bar, status_dir) if bar is not None else None
     computed = 0
     try:
         for outcome in executor.run(jobs):
@@ -158,12 +189,13 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
             writer.add(result)
             computed += 1
             if bar is not None:
-                bar.set_postfix_str(f"{result.name}: {result.status.value}")
                 bar.update(1)
     except KeyboardInterrupt:
         writer.rebuild(complete=False)
         raise Interrupted(options.output, len(writer.done()), len(names)) from None
     finally:
+        if watcher is not None:
+            watcher.stop()
         if bar is not None:
             bar.close()
         executor.close()

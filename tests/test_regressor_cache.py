@@ -202,3 +202,32 @@ def test_joint_offsets_share_one_compiled_function():
         w = compiled(model.wrench)(q, qd, qdd, rho, g, delta)
         np.testing.assert_allclose(st.wrenches(delta), w, atol=1e-9 * np.abs(w).max())
     assert stack_module._wrench_function.cache_info().currsize <= before + 1
+
+
+def test_cache_size_is_bounded_least_recently_used_first(tmp_path):
+    import os
+
+    from synth_cli.regressors import RegressorCache, regressor_stack
+    from synth_cli.robots import reference_chain
+
+    chain = reference_chain("scara")
+    rho = np.array(chain.rho_vector())
+    rng = np.random.default_rng(0)
+    q, qd, qdd = rng.uniform(-1, 1, (3, 200, 4))
+    g = np.array([0.0, 0.0, -9.81])
+    cache = RegressorCache(tmp_path, max_bytes=10**12)
+    first = regressor_stack(chain, rho, q, qd, qdd, g, cache=cache)
+    size = cache.path(first.key).stat().st_size
+    cache.max_bytes = int(3.5 * size)
+    keys = [first.key]
+    for k in range(1, 5):
+        if k == 3:  # use the first entry again: it becomes the most recently used
+            os.utime(cache.path(first.key), (1e9 + 10 * k, 1e9 + 10 * k))
+            assert regressor_stack(chain, rho, q, qd, qdd, g, cache=cache).from_cache
+        st = regressor_stack(chain, rho * (1 + 0.1 * k), q, qd, qdd, g, cache=cache)
+        os.utime(cache.path(st.key), (1e9 + 10 * k + 1, 1e9 + 10 * k + 1))
+        keys.append(st.key)
+    present = [cache.path(k).exists() for k in keys]
+    total = sum(cache.path(k).stat().st_size for k, p in zip(keys, present) if p)
+    assert total <= cache.max_bytes
+    assert present[0] and present[-1] and not present[1]

@@ -8,7 +8,9 @@ a SHA-256 checksum of its arrays; an entry that fails either check, or cannot be
 rebuilt with a warning and never used.
 
 Default folder: `$SYNTH_CACHE_DIR/regressors`, else `$XDG_CACHE_HOME/synth/regressors`, else
-`~/.cache/synth/regressors`.
+`~/.cache/synth/regressors`. The folder is bounded (default 2 GiB, `$SYNTH_CACHE_MAX_BYTES`):
+after a store that takes it over the bound, the least recently used entries are removed until
+it is below 80 % of it (a hit counts as a use).
 """
 
 from __future__ import annotations
@@ -34,6 +36,14 @@ _ARRAYS = ("rho", "gravity", "q", "qd", "qdd", "t", "K", "independent", "zero_ma
            "phi_beta", "phi_wrench")
 _COMPRESSED = {"phi_beta", "phi_wrench", "q", "qd", "qdd"}
 STALE_TMP_S = 3600.0
+DEFAULT_MAX_BYTES = 2 * 1024**3
+
+
+def _max_bytes() -> int:
+    try:
+        return int(os.environ.get("SYNTH_CACHE_MAX_BYTES", DEFAULT_MAX_BYTES))
+    except ValueError:
+        return DEFAULT_MAX_BYTES
 
 
 class CacheWarning(UserWarning):
@@ -70,8 +80,9 @@ def _stack_arrays(s: RegressorStack) -> dict[str, np.ndarray | None]:
 class RegressorCache:
     """Regressor stacks on disk, keyed by `stack_key`."""
 
-    def __init__(self, directory=None):
+    def __init__(self, directory=None, max_bytes: int | None = None):
         self.directory = Path(directory) if directory is not None else default_cache_dir()
+        self.max_bytes = _max_bytes() if max_bytes is None else int(max_bytes)
 
     def path(self, key: str) -> Path:
         return self.directory / key[:2] / f"{key}.h5"
@@ -95,6 +106,10 @@ class RegressorCache:
         if stored != _checksum(key, arrays):
             self._bad(path, "checksum mismatch")
             return None
+        try:
+            os.utime(path)  # a use, for the least-recently-used bound
+        except OSError:
+            pass
         base = BaseParameters(tuple(int(i) for i in arrays["independent"]), names,
                               tuple(arrays["rho"].tolist()), arrays["K"], arrays["zero_mask"])
         return RegressorStack(chain, arrays["rho"], arrays["gravity"], arrays["t"], arrays["q"],
@@ -129,7 +144,33 @@ class RegressorCache:
         except OSError as exc:
             raise CacheError(f"regressor cache {self.directory}: cannot write entry "
                              f"{stack.key[:16]} ({exc})") from None
+        self._evict(keep=path)
         return path
+
+    def _evict(self, keep: Path) -> None:
+        """Remove least recently used entries while the folder is above its bound."""
+        entries = []
+        for sub in self.directory.glob("??"):
+            try:
+                for e in os.scandir(sub):
+                    if e.name.endswith(".h5") and e.is_file():
+                        st = e.stat()
+                        entries.append((st.st_mtime, st.st_size, Path(e.path)))
+            except OSError:
+                continue
+        total = sum(size for _, size, _ in entries)
+        if total <= self.max_bytes:
+            return
+        for _, size, path in sorted(entries):
+            if total <= 0.8 * self.max_bytes:
+                break
+            if path == keep:
+                continue
+            try:
+                path.unlink()
+                total -= size
+            except OSError:
+                pass
 
     @staticmethod
     def _write(tmp: Path, stack: RegressorStack) -> None:

@@ -3,9 +3,10 @@
     loop 2 (IPOPT) -> K kinematic candidates
     for each candidate: regressor stack (cached) -> loop 3 (GA) -> best drive train and tubes
     update loop 2's nominal link model with the selected drives and tubes (per joint: drive
-    masses, tube densities); solve loop 2 again warm-started from the previous round's
-    candidates (the NLP is built once, the links are its parameters); repeat (at most
-    MAX_ROUNDS rounds) until the selection no longer changes
+    masses, tube densities); solve loop 2 again warm-started from the best design so far (one
+    start; the NLP is built once, the links are its parameters) and select its drive train;
+    repeat (at most MAX_ROUNDS rounds) until the selection no longer changes. The result is
+    the best design of all rounds.
 
 Timings: "loop2" is loop 2 over all rounds, "loop2_warm" the part spent in rounds 2 and 3.
 
@@ -177,8 +178,9 @@ def _run(spec) -> StructureResult:
     rounds = 0
     for rounds in range(1, MAX_ROUNDS + 1):
         t_loop2 = time.perf_counter()
+        # rounds 2 and 3 refine the best design so far: one warm start from its kinematics
         kin = timed("loop2", synthesize, structure, task, rng_kin, trajectory=traj, links=links,
-                    warm_start=kin.candidates if kin is not None else ())
+                    warm_start=(best.candidate,) if best is not None else ())
         if rounds > 1:
             timings["loop2_warm"] = (timings.get("loop2_warm", 0.0)
                                      + time.perf_counter() - t_loop2)
@@ -205,13 +207,14 @@ def _run(spec) -> StructureResult:
                                                f"{len(kin.candidates)} kinematic candidates",
                                        structure=structure.to_json(), timings_s=timings)
             break
-        best = round_best
-        new_selection = (best.design.best.motors, best.design.best.transmissions,
-                         best.design.best.tubes)
+        new_selection = (round_best.design.best.motors, round_best.design.best.transmissions,
+                         round_best.design.best.tubes)
+        if best is None or _score(round_best.design) <= _score(best.design):
+            best = round_best  # a round may also end worse: the best design of all rounds wins
         if new_selection == selection:
             break
         selection = new_selection
-        links = _nominal_links(best.design.best, best.problem.space, NominalLinks)
+        links = _nominal_links(round_best.design.best, round_best.problem.space, NominalLinks)
     return _result(structure, best, timings, rounds)
 
 

@@ -125,12 +125,12 @@ def _model(chain: Chain):
 def _base_function(chain: Chain, independent: tuple[int, ...]):
     model = _model(chain)
     base = BaseParameters(independent, (), (), np.zeros((0, 0)), np.zeros((0, 0)))
-    return compiled(base_regressor_function(model, base))
+    return compiled(base_regressor_function(model, base), optimize=False)
 
 
 @lru_cache(maxsize=16)
 def _wrench_function(chain: Chain):
-    return compiled(_model(chain).wrench_regressor)
+    return compiled(_model(chain).wrench_regressor, optimize=False)
 
 
 def canonical(chain: Chain) -> tuple[Chain, np.ndarray]:

@@ -31,6 +31,9 @@ from .. import __version__
 from ..errors import SolveError
 
 CFLAGS = ("-O3", "-march=native", "-fPIC", "-shared")
+# for functions evaluated a few times per build (regressor stacks of one candidate): gcc -O0
+# compiles 2-3x faster and the few evaluations stay in the milliseconds
+CFLAGS_QUICK = ("-O0", "-fPIC", "-shared")
 
 _LOOP = r"""
 #include <stdlib.h>
@@ -118,7 +121,7 @@ class TrajectoryFunction:
     (or (N, rows) for vector outputs), each the row-major matrix of one sample.
     """
 
-    def __init__(self, f: ca.Function, threads: int | None = None):
+    def __init__(self, f: ca.Function, threads: int | None = None, optimize: bool = True):
         for i in range(f.n_in()):
             if f.size2_in(i) != 1:
                 raise ValueError(f"input {f.name_in(i)} of {f.name()} must be a vector")
@@ -134,7 +137,7 @@ class TrajectoryFunction:
         sx_out = [sx_out] if not isinstance(sx_out, (list, tuple)) else list(sx_out)
         self.f = ca.Function(f"{f.name()}_T", sx_in, [ca.densify(o.T) for o in sx_out],
                              self.in_names, self.out_names)
-        self._lib = _load(self.f) if _compiler() else None
+        self._lib = _load(self.f, CFLAGS if optimize else CFLAGS_QUICK) if _compiler() else None
         self._maps: dict[int, ca.Function] = {}
 
     @property
@@ -244,9 +247,9 @@ class BoundCall:
             raise SolveError(f"{self.f.name}: evaluation failed")
 
 
-def _load(f: ca.Function):
+def _load(f: ca.Function, cflags=CFLAGS):
     cc = _compiler()
-    flags = CFLAGS + _openmp_flag()
+    flags = tuple(cflags) + _openmp_flag()
     key = hashlib.sha256()
     for part in (f.serialize(), _LOOP, ca.__version__, __version__, cc, " ".join(flags), _cpu()):
         key.update(str(part).encode())
@@ -277,5 +280,7 @@ def _load(f: ca.Function):
     return lib
 
 
-def compiled(f: ca.Function, threads: int | None = None) -> TrajectoryFunction:
-    return TrajectoryFunction(f, threads)
+def compiled(f: ca.Function, threads: int | None = None,
+             optimize: bool = True) -> TrajectoryFunction:
+    """optimize=False compiles quickly (-O0) for functions evaluated only a few times."""
+    return TrajectoryFunction(f, threads, optimize)

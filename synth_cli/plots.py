@@ -20,6 +20,15 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, path: Path, title: str | None = None) -> Path:
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_ranking(reader: ResultsReader, out: Path) -> Path:
     plt = _plt()
     rows = reader.ranking
@@ -33,11 +42,7 @@ def plot_ranking(reader: ResultsReader, out: Path) -> Path:
             ax.text(0, k, f"  {s}", va="center", fontsize=8, color="dimgray")
     ax.set_xlabel("objective (drive-train and link mass, kg)")
     ax.set_title("ranking of structures")
-    fig.tight_layout()
-    path = out / "ranking.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, out / "ranking.png")
 
 
 def _joint_grid(plt, n: int):
@@ -71,12 +76,8 @@ def plot_drives(reader: ResultsReader, name: str, out: Path) -> list[Path]:
             ax.set_xlabel("t (s)")
             ax.set_ylabel(unit)
         axes[0].legend(fontsize=7)
-        fig.suptitle(f"{name}: joint {what} against the selected drives' limits")
-        fig.tight_layout()
-        path = out / f"{name}_{what}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(_save(plt, fig, out / f"{name}_{what}.png",
+                           f"{name}: joint {what} against the selected drives' limits"))
     fig, axes = _joint_grid(plt, n)
     for j, ax in enumerate(axes):
         if j >= n:
@@ -91,12 +92,8 @@ def plot_drives(reader: ResultsReader, name: str, out: Path) -> list[Path]:
         ax.set_ylabel("|torque|")
         ax.set_title(f"joint {j + 1}", fontsize=8)
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"{name}: torque-speed operating points")
-    fig.tight_layout()
-    path = out / f"{name}_operating_points.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    paths.append(path)
+    paths.append(_save(plt, fig, out / f"{name}_operating_points.png",
+                       f"{name}: torque-speed operating points"))
     return paths
 
 
@@ -131,10 +128,9 @@ def plot_sketch(reader: ResultsReader, name: str, out: Path, poses: int = 8) -> 
     ax.set_zlabel("z (m)")
     ax.set_title(f"{name} along the trajectory")
     ax.legend(fontsize=8)
-    path = out / f"{name}_sketch.png"
-    fig.savefig(path, dpi=110)
+    fig.savefig(out / f"{name}_sketch.png", dpi=110)  # no tight_layout: it fights 3-D axes
     plt.close(fig)
-    return path
+    return out / f"{name}_sketch.png"
 
 
 def plot_results(results, out_dir, names=None) -> list[Path]:

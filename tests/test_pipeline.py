@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from synth_cli.cli.main import main
-from synth_cli.export.urdf import read_armature, to_urdf
+from synth_cli.export.urdf import joint_limits_of, read_armature, to_urdf
 from synth_cli.results import ResultsReader, Status
 from synth_cli.results.robot import chain_of
 from synth_cli.symbolic import build_model, compiled
@@ -97,7 +97,10 @@ def test_urdf_of_the_result_reproduces_stored_torques(reference, tmp_path):
     s = r.structure(name)
     assert main(["export-urdf", str(reference), name, "-o", str(tmp_path / "robot.urdf")]) == 0
     text = (tmp_path / "robot.urdf").read_text()
-    assert text == to_urdf(s)
+    limits = joint_limits_of(s, json.loads(r.task_text))
+    assert text == to_urdf(s, limits)
+    assert all(lo <= q.min() and q.max() <= hi for (lo, hi, _, _), q in zip(limits, s.q.T))
+    assert [e for _, _, e, _ in limits] == list(s.limits["peak_torque"])
     model = pin.buildModelFromXML(text)
     arm = read_armature(text)
     model.armature[:] = [arm[f"joint{i + 1}"] for i in range(model.nv)]
@@ -244,8 +247,8 @@ def test_plot_writes_pngs(reference, tmp_path):
 
 def _worker_pids(parent: int) -> list[int]:
     """Worker processes of a `synth run --workers N` (spawned children, not the tracker)."""
-    out = subprocess.run(["ps", "-ww", "-o", "pid=,args=", "--ppid", str(parent)], capture_output=True,
-                         text=True).stdout
+    out = subprocess.run(["ps", "-ww", "-o", "pid=,args=", "--ppid", str(parent)],
+                         capture_output=True, text=True).stdout
     return [int(line.split()[0]) for line in out.splitlines()
             if "spawn_main" in line and "resource_tracker" not in line]
 

@@ -17,14 +17,17 @@ def export_urdf(results, name, output):
     """Write the URDF of structure NAME's optimized robot."""
     from pathlib import Path
 
-    from ..export.urdf import to_urdf
+    import json
+
+    from ..export.urdf import joint_limits_of, to_urdf
     from ..results import ResultsReader, Status
 
-    r = ResultsReader(results).structure(name)
+    reader = ResultsReader(results)
+    r = reader.structure(name)
     if r.status is not Status.OK:
         raise ConfigError(f"{results}: structure {name} has no design ({r.status.value}: "
                           f"{r.message})")
-    text = to_urdf(r)
+    text = to_urdf(r, joint_limits_of(r, json.loads(reader.task_text)))
     out = Path(output)
     if not out.parent.is_dir():
         raise ConfigError(f"{output}: folder {out.parent} does not exist")

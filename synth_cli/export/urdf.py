@@ -81,6 +81,27 @@ def to_urdf(result: StructureResult, joint_limits=None) -> str:
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
 
 
+def joint_limits_of(result: StructureResult, task: dict | None = None):
+    """Per joint (lower, upper, effort, velocity) from a stored result: the task's joint ranges
+    (the optimized chain's offsets put q inside them; widened to the stored q where needed)
+    and the selected drives' joint-side peak torque and speed (generous defaults where
+    nothing is known)."""
+    if result.q is None:
+        return None
+    types = [j["type"] for j in (result.chain or result.structure)["joints"]]
+    limits = (task or {}).get("joint_limits", {})
+    out = []
+    for i, kind in enumerate(types):
+        lo, hi = limits.get("revolute_rad" if kind == "R" else "prismatic_m",
+                            (-math.pi, math.pi) if kind == "R" else (-10.0, 10.0))
+        lo, hi = min(lo, float(result.q[:, i].min())), max(hi, float(result.q[:, i].max()))
+        effort = float(result.limits["peak_torque"][i]) if "peak_torque" in result.limits \
+            else 1e6
+        speed = float(result.limits["max_speed"][i]) if "max_speed" in result.limits else 1e3
+        out.append((lo, hi, effort, speed))
+    return out
+
+
 def read_armature(urdf_text: str) -> dict[str, float]:
     """joint name -> armature (reflected rotor inertia) from a URDF written by `to_urdf`."""
     root = ET.fromstring(urdf_text)

@@ -3,7 +3,8 @@
 An entry is `<dir>/<key[:2]>/<key>.h5`, written to a temporary file in the same folder and moved
 into place with `os.replace`, so a reader sees either nothing or a complete file, whatever
 concurrent writers do and even when a writer is killed mid-write (its temporary file is left
-behind and removed later). Datasets are chunked and compressed (LZF with shuffle: about 3x smaller, fast to read). Every entry stores its key and
+behind and removed later). Datasets are chunked and compressed (LZF with shuffle: about 3x
+smaller, fast to read). Every entry stores its key and
 a SHA-256 checksum of its arrays; an entry that fails either check, or cannot be read at all, is
 rebuilt with a warning and never used.
 

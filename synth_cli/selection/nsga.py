@@ -1,9 +1,10 @@
 """Two objectives (mass, energy): pymoo's NSGA-II on the integer genes, vectorized evaluation.
 
 The run starts from the final population of the single-objective GA on the first objective
-(feasible designs are rare: about 0.3 % or fewer of random LWR designs). Integer genes are handled by SBX and polynomial mutation with rounding (catalogs are sorted by
-size, so neighbouring indices are similar parts); genes with a single choice are left out of
-pymoo's variable vector. Termination: `generations`, or pymoo's default multi-objective
+(feasible designs are rare: about 0.3 % or fewer of random LWR designs). Integer genes are
+handled by SBX and polynomial mutation with rounding (catalogs are sorted by size, so
+neighbouring indices are similar parts); genes with a single choice are left out of pymoo's
+variable vector. Termination: `generations`, or pymoo's default multi-objective
 tolerance check over `stall_generations` (never while the constraint violation still falls).
 """
 

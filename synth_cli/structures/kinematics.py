@@ -56,7 +56,8 @@ def sample_angles(templates: list[tuple[Spec, ...]], rng: np.random.Generator,
         fixed = np.array([[np.nan if getattr(s, key) is FREE else getattr(s, key) for s in t]
                           for t in templates], dtype=float).reshape(m, n)
         # generic free angles: away from multiples of pi/2
-        rnd = rng.uniform(0.25, 1.3, size=(n_samples, m, n)) * rng.choice([-1, 1], (n_samples, m, n))
+        rnd = (rng.uniform(0.25, 1.3, size=(n_samples, m, n))
+               * rng.choice([-1, 1], (n_samples, m, n)))
         out[key] = np.where(np.isnan(fixed), rnd, _exact(fixed))
     return out
 

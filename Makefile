@@ -29,6 +29,7 @@ run: $(STAMP)
 	    -o $(OUT)/best.urdf
 
 test: $(STAMP)
+	$(BIN)/ruff check --select F,E9 synth_cli tests benchmarks
 	$(BIN)/python -m pytest -q
 
 test-all: $(STAMP)

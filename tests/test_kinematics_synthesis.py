@@ -3,7 +3,6 @@ differences, seeds reproduce, unreachable tasks are infeasible results with a re
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import casadi as ca

@@ -7,7 +7,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from synth_cli.chain import Joint
 from synth_cli.dof import TaskDoF
 from synth_cli.structures import enumerate_structures, get_structure
 from synth_cli.structures.enumerate import signature_of

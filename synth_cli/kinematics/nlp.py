@@ -260,7 +260,7 @@ class Loop2Problem:
         s = self.task.solver
         opts = {"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol,
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
-                "ipopt.sb": "yes", "print_time": False,
+                "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         spec = {"x": x, "p": ca.vertcat(sign, links), "f": total, "g": g}

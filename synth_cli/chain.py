@@ -100,6 +100,11 @@ def rot_z(a: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def rot_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """RotZ(yaw) RotY(pitch) RotX(roll): the orientation convention of placements and poses."""
+    return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+
+
 def _h(rot=None, p=(0.0, 0.0, 0.0)) -> np.ndarray:
     m = np.eye(4)
     if rot is not None:
@@ -169,7 +174,7 @@ class Placement:
     def matrix(self, rho: Mapping[str, float] | None = None) -> np.ndarray:
         """4 x 4 homogeneous transform, numeric (free entries from `rho`)."""
         e = {k: value_of(v, rho or {}) for k, v in self.entries().items()}
-        return _h(rot_z(e["yaw"]) @ rot_y(e["pitch"]) @ rot_x(e["roll"]), (e["x"], e["y"], e["z"]))
+        return _h(rot_rpy(e["roll"], e["pitch"], e["yaw"]), (e["x"], e["y"], e["z"]))
 
 
 @dataclass(frozen=True)

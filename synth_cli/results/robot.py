@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -34,13 +35,8 @@ def joints_of(result: StructureResult) -> tuple[Joint, ...]:
 
 def chain_of(result: StructureResult) -> tuple[Chain, np.ndarray]:
     """(chain, rho): the structure's joints with the stored rho; base and end effector numeric."""
-    joints = joints_of(result)
     rho = dict(zip(result.rho_names, map(float, np.ravel(result.rho))))
-    chain = Chain(result.name, joints, base=placement_of(result.base),
-                  ee=placement_of(result.ee), nominal={k: v for k, v in rho.items()
-                                                        if k in _params(joints)})
+    chain = Chain(result.name, joints_of(result), base=placement_of(result.base),
+                  ee=placement_of(result.ee))
+    chain = replace(chain, nominal={p: rho[p] for p in chain.params})
     return chain, np.array(chain.rho_vector())
-
-
-def _params(joints) -> set[str]:
-    return set(Chain("tmp", joints).params)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..chain import rot_rpy
 from ..dof import TaskDoF
 from ..errors import ConfigError
 from .schema import CsvSamples, Profile, Task, Waypoints
@@ -44,15 +45,6 @@ class Trajectory:
     def twist_rate(self) -> np.ndarray:
         """(N, 6): [a, omega']."""
         return np.hstack([self.acceleration_m_s2, self.angular_acceleration_rad_s2])
-
-
-def rot_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """RotZ(yaw) RotY(pitch) RotX(roll)."""
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
-                              math.sin(pitch), math.cos(yaw), math.sin(yaw))
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
 
 
 def waypoint_pose(dof: TaskDoF, wp) -> tuple[np.ndarray, tuple[float, float, float]]:

@@ -17,6 +17,7 @@ shift in its joint offsets, so its q lies inside the task's [lo, hi].
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -167,12 +168,22 @@ class Loop2Problem:
         raise AssertionError("unreachable: two unit axes cannot both be near vertical")
 
     # -- NLP -----------------------------------------------------------------------------
-    def _keypoint_terms(self, q, qd, qdd, rho, sign, k, delta):
-        kp, rows, nt = self.kp, self.rows, self.n_trans
+    # The NLP is a sum over keypoints: every nonlinear constraint and objective term of a
+    # keypoint depends only on rho, the window centres c and that keypoint's block (q, qd,
+    # qdd, tau). Its functions are built once for a generic keypoint (the keypoint's pose and
+    # twist are inputs), mapped over the M keypoints and their derivatives scattered into the
+    # NLP's sparse Jacobian and Hessian. IPOPT gets these as grad_f, jac_g and hess_lag: the
+    # same derivatives as CasADi's own SX NLP (which colours the whole Hessian symbolically:
+    # 3.7 s and 3.3 M instructions for a 6R), for a build of about 0.1 s.
+    def _keypoint_terms(self, q, qd, qdd, rho, sign, data, delta):
+        """One keypoint's equalities, orientation measure, conditioning measure mu, model
+        torques and condition index; `data` = (position, rotation 3 x 3, twist, twist rate)
+        of the keypoint (numbers or symbols)."""
+        rows, nt = self.rows, self.n_trans
+        pos, rd, twist, twist_rate = data
         p, r9, jac = self.kin(q, rho)
         rot = ca.reshape(r9, 3, 3)
-        rd = ca.DM(kp.rotation[k])
-        eq = [(p - ca.DM(kp.position_m[k]))[:nt] / self.length_m]
+        eq = [(p - pos)[:nt] / self.length_m]
         if self.dof is TaskDoF.GENERAL:
             re = rd.T @ rot
             tr = re[0, 0] + re[1, 1] + re[2, 2]
@@ -187,12 +198,11 @@ class Loop2Problem:
         js = ca.diag(ca.DM(self.row_scale)) @ jac[rows, :]
         jdqd = self.jdq(q, qd, rho)[rows]
         scale = ca.DM(self.row_scale)
-        eq.append((js @ qd - scale * ca.DM(kp.twist[k, rows])) / self.v_ref)
-        eq.append((js @ qdd + scale * jdqd - scale * ca.DM(kp.twist_rate[k, rows]))
-                  / self.a_ref)
+        eq.append((js @ qd - scale * twist[rows]) / self.v_ref)
+        eq.append((js @ qdd + scale * jdqd - scale * twist_rate[rows]) / self.a_ref)
         n = self.n
         fro2 = ca.sumsqr(js) / n
-        det = ca.det(js)
+        det = determinant(js)
         mu = sign * det / fro2 ** (n / 2)
         cond_index = fro2 / (det**2) ** (1.0 / n)
         tau = self.model.invdyn(q, qd, qdd, rho, ca.DM(self.task.gravity_m_s2), delta)
@@ -208,80 +218,190 @@ class Loop2Problem:
                              travel_shift=centre - ca.DM((self.q_lo + self.q_hi) / 2))
 
     @cached_property
+    def keypoint_data(self) -> np.ndarray:
+        """(24, M): per keypoint position, rotation (column-major), twist, twist rate."""
+        kp = self.kp
+        return np.concatenate([kp.position_m, kp.rotation.transpose(0, 2, 1).reshape(-1, 9),
+                               kp.twist, kp.twist_rate], axis=1).T
+
+    @cached_property
+    def _local(self) -> dict[str, ca.Function]:
+        """SX functions of one keypoint, inputs (rc = [rho, c], block, data, sign, links):
+        g (equalities, orientation, mu), its Jacobian in z = [rc, block], the keypoint's
+        objective part and gradient, the triangle of the Lagrangian's Hessian (extra inputs
+        lam, sigma), and the reported terms (model tau^2, qd^2, condition index)."""
+        n, nr, m = self.n, self.chain.n_rho, self.m
+        w, t_ref = self.task.objective, self.task.objective.effort_reference_nm
+        rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
+        data, sign, links = ca.SX.sym("data", 24), ca.SX.sym("sign"), ca.SX.sym("links", 2 * n)
+        rho, centre = rc[:nr], rc[nr:]
+        q, qd = blk[:n], self.v_ref * blk[n:2 * n]
+        qdd, tau = self.a_ref * blk[2 * n:3 * n], t_ref * blk[3 * n:]
+        kp = (data[:3], ca.reshape(data[3:12], 3, 3), data[12:18], data[18:24])
+        e, ori, mu, tau_model, ci = self._keypoint_terms(q, qd, qdd, rho, sign, kp,
+                                                         self._delta(rho, centre, links))
+        # lifted torques: the Hessian of sum tau^2 through tau(q, ...) is twice as large
+        g = ca.vertcat(e, (tau - tau_model) / t_ref, ori, mu)
+        f = ca.SX(0)
+        if w.effort:
+            f += w.effort * ca.sumsqr(blk[3 * n:]) / (m * n)
+        if w.joint_velocity:
+            f += w.joint_velocity * ca.sumsqr(qd) / (m * n)
+        if w.condition:
+            f += w.condition * ci / m
+        z = ca.vertcat(rc, blk)
+        lam, sigma = ca.SX.sym("lam", g.numel()), ca.SX.sym("sigma")
+        ins = [rc, blk, data, sign, links]
+        hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), z)[0])
+        return {"g": ca.Function("kp_g", ins, [g]),
+                "jac": ca.Function("kp_jac", ins, [g, ca.jacobian(g, z)]),
+                "f": ca.Function("kp_f", ins, [f, ca.gradient(f, z)]),
+                "hess": ca.Function("kp_hess", ins + [lam, sigma], [hess]),
+                "terms": ca.Function("kp_terms", ins, [ca.sumsqr(tau_model), ca.sumsqr(qd),
+                                                       ci])}
+
+    def _size(self, rho):
+        if not self.length_params:
+            return type(rho)(0)
+        return sum(ca.sqrt(rho[self.chain.params.index(p)] ** 2 + SIZE_SMOOTHING_M**2)
+                   for p in self.length_params)
+
+    def _objective(self, effort, size, velocity, cond_sum):
+        """The weighted total from the four terms (sums over keypoints)."""
+        w, m, n = self.task.objective, self.m, self.n
+        total = w.size * size / self.length_m
+        if w.effort:
+            total += w.effort * effort / (m * n * w.effort_reference_nm**2)
+        if w.joint_velocity:
+            total += w.joint_velocity * velocity / (m * n)
+        if w.condition:
+            total += w.condition * (cond_sum / m - 1.0)
+        return total
+
+    @cached_property
+    def _linear(self) -> ca.DM:
+        """The linear constraints as a constant matrix A (g_lin = A x): the Hermite step defect
+        between consecutive keypoints, then each keypoint's q - c (travel windows)."""
+        x = ca.SX.sym("x", self.nx)
+        qs, qds, qdds, _ = self.split(x)
+        centre = x[self.chain.n_rho:self.chain.n_rho + self.n]
+        steps = []
+        for k in range(1, self.m):
+            dt = float(self.kp.t_s[k] - self.kp.t_s[k - 1])
+            steps.append(qs[k] - qs[k - 1] - dt / 2 * (qds[k - 1] + qds[k])
+                         - dt**2 / 12 * (qdds[k - 1] - qdds[k]))
+        lin = ca.vertcat(*steps, *[qk - centre for qk in qs])
+        return ca.DM(ca.Function("lin", [x], [ca.jacobian(lin, x)])(np.zeros(self.nx)))
+
+    @property
+    def nx(self) -> int:
+        return self.chain.n_rho + self.n + 4 * self.n * self.m
+
+    def _columns(self, k: int) -> np.ndarray:
+        """Indices in x of keypoint k's local variables z = [rho, c, block k]."""
+        nrc, b = self.chain.n_rho + self.n, 4 * self.n
+        return np.concatenate([np.arange(nrc), nrc + b * k + np.arange(b)])
+
+    def _rows(self, k: int) -> np.ndarray:
+        """Rows in g of keypoint k's local constraints (equalities, orientation, mu)."""
+        neq = self._local["g"].numel_out(0) - 2
+        return np.concatenate([k * neq + np.arange(neq),
+                               [self.m * neq + k, self.m * (neq + 1) + k]])
+
+    @cached_property
     def nlp(self):
         """(solver, objective-terms function (x, links) -> effort, size, velocity, cond,
         total; lbg, ubg) built once; solver p = `parameters(links, sign)`."""
         n, m, nr = self.n, self.m, self.chain.n_rho
-        x = ca.SX.sym("x", nr + n + 4 * n * m)
-        sign = ca.SX.sym("sign")
-        links = ca.SX.sym("links", 2 * n)
-        rho, centre = x[:nr], x[nr:nr + n]
-        delta = self._delta(rho, centre, links)
-        qs, qds, qdds, taus = self.split(x)
-        eqs, oris, mus, steps, windows = [], [], [], [], []
-        effort = velocity = cond = lifted = 0
-        w = self.task.objective
-        for k in range(m):
-            e, ori, mu, tau, ci = self._keypoint_terms(qs[k], qds[k], qdds[k], rho, sign, k,
-                                                       delta)
-            # lifted torques: the Hessian of sum tau^2 through tau(q, ...) is twice as large
-            eqs.append(ca.vertcat(e, (taus[k] - tau) / w.effort_reference_nm))
-            tau2, qd2 = ca.sumsqr(tau), ca.sumsqr(qds[k])
-            lifted += ca.sumsqr(taus[k])
-            windows.append(qs[k] - centre)
-            oris.append(ori)
-            mus.append(mu)
-            effort, velocity, cond = effort + tau2, velocity + qd2, cond + ci
-            if k:
-                dt = float(self.kp.t_s[k] - self.kp.t_s[k - 1])
-                steps.append(qs[k] - qs[k - 1] - dt / 2 * (qds[k - 1] + qds[k])
-                             - dt**2 / 12 * (qdds[k - 1] - qdds[k]))
-        size = sum(ca.sqrt(rho[self.chain.params.index(p)] ** 2 + SIZE_SMOOTHING_M**2)
-                   for p in self.length_params) if self.length_params else ca.SX(0)
+        nrc, loc = nr + n, self._local
+        neq = loc["g"].numel_out(0) - 2
+        x, p = ca.MX.sym("x", self.nx), ca.MX.sym("p", 1 + 2 * n)
+        rc, blocks = x[:nrc], ca.reshape(x[nrc:], 4 * n, m)
+        sign, links = p[0], p[1:]
+        data = ca.DM(self.keypoint_data)
+        shared = [True, False, False, True, True]
+        args = [rc, blocks, data, sign, links]
+        lin = self._linear
+        n_lin = lin.size1()
 
-        def objective(effort, cond):
-            total = w.size * size / self.length_m
-            if w.effort:
-                total += w.effort * effort / (m * n * w.effort_reference_nm**2)
-            if w.joint_velocity:
-                total += w.joint_velocity * velocity / (m * n)
-            if w.condition:
-                total += w.condition * (cond / m - 1.0)
-            return total
-        total = objective(lifted, cond)
-        g = ca.vertcat(*eqs, *oris, *mus, *steps, *windows)
-        n_eq = sum(e.numel() for e in eqs)
-        ori_lo = 0.0 if self.dof is TaskDoF.GENERAL else -0.5
-        half = self.half_range
-        lbg = np.concatenate([np.zeros(n_eq), np.full(m, ori_lo), np.full(m, self.mu_min),
-                              np.full(n * (m - 1), -BRANCH_STEP), np.tile(-half, m)])
-        ubg = np.concatenate([np.zeros(n_eq), np.full(2 * m, np.inf),
-                              np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m)])
+        def constraints(gk):  # (neq + 2, M) -> the NLP's order
+            return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T)
+        g = ca.vertcat(constraints(loc["g"].map(m, shared, [False])(*args)), lin @ x)
+        rho_sx = ca.SX.sym("rho", nr)
+        size_sx = self._size(rho_sx)
+        f0 = self.task.objective.size * size_sx / self.length_m
+        if self.task.objective.condition:
+            f0 -= self.task.objective.condition
+        head = ca.Function("head", [rho_sx], [f0, ca.gradient(f0, rho_sx),
+                                               ca.triu(ca.hessian(f0, rho_sx)[0])])
+        f_map = loc["f"].map(m, shared, [True, False])
+        fk, grad_k = f_map(*args)
+        h0, gh0, hh0 = head(x[:nr])
+        f = fk + h0
+        grad = ca.densify(ca.vertcat(gh0 + ca.sum2(grad_k[:nr, :]), ca.sum2(grad_k[nr:nrc, :]),
+                                     ca.vec(grad_k[nrc:, :])))
+        grad_f = ca.Function("nlp_grad_f", [x, p], [f, grad], ["x", "p"], ["f", "grad_f_x"])
+
+        # Jacobian: every nonzero of the mapped local Jacobians has one place
+        _, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
+        jr, jc = _triplet(loc["jac"].sparsity_out(1))
+        lr, lc = _triplet(lin.sparsity())
+        rows = [self._rows(k)[jr] for k in range(m)] + [m * (neq + 2) + lr]
+        cols = [self._columns(k)[jc] for k in range(m)] + [lc]
+        values = ca.vertcat(_nonzeros(jac_k), ca.DM(lin.nonzeros()))
+        jac = _scatter(values, np.concatenate(rows), np.concatenate(cols),
+                       g.numel(), self.nx)
+        jac_g = ca.Function("nlp_jac_g", [x, p], [g, jac], ["x", "p"], ["g", "jac_g_x"])
+
         s = self.task.solver
         opts = {"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol,
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
+                "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g,
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
-        spec = {"x": x, "p": ca.vertcat(sign, links), "f": total, "g": g}
+        if self.exact_hessian:
+            lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+            lam = ca.vertcat(ca.reshape(lam_g[:m * neq], neq, m), lam_g[m * neq:m * (neq + 1)].T,
+                             lam_g[m * (neq + 1):m * (neq + 2)].T)
+            hess_k = loc["hess"].map(m, shared + [False, True], [False])(*args, lam, lam_f)
+            hr, hc = _triplet(loc["hess"].sparsity_out(0))
+            h0r, h0c = _triplet(head.sparsity_out(2))
+            rows = [self._columns(k)[hr] for k in range(m)] + [h0r]
+            cols = [self._columns(k)[hc] for k in range(m)] + [h0c]
+            hess = _scatter(ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0)),
+                            np.concatenate(rows), np.concatenate(cols), self.nx, self.nx)
+            opts["hess_lag"] = ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess],
+                                           ["x", "p", "lam_f", "lam_g"],
+                                           ["triu_hess_gamma_x_x"])
+        half = self.half_range
+        lbg = np.concatenate([np.zeros(m * neq),
+                              np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),
+                              np.full(m, self.mu_min), np.full(n * (m - 1), -BRANCH_STEP),
+                              np.tile(-half, m)])
+        ubg = np.concatenate([np.zeros(m * neq), np.full(2 * m, np.inf),
+                              np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m)])
+        assert lbg.size == g.numel() == m * (neq + 2) + n_lin
+        spec = {"x": x, "p": p, "f": f, "g": g}
         solver = ca.nlpsol(f"loop2_{self.structure.name}", "ipopt", spec, opts)
         self._spec = (spec, opts)
-        terms = ca.Function("terms", [x, links], [effort, size, velocity, cond / m,
-                                                  objective(effort, cond)])
+        link_sym = ca.MX.sym("links", 2 * n)
+        tau2, qd2, ci = loc["terms"].map(m, shared, [True, True, True])(
+            rc, blocks, data, 1.0, link_sym)
+        size = self._size(x[:nr])
+        terms = ca.Function("terms", [x, link_sym], [
+            tau2, size, qd2, ci / m, self._objective(tau2, size, qd2, ci)])
         return solver, terms, lbg, ubg
 
     @cached_property
     def warm_solver(self) -> ca.Function:
         """The same NLP for starts at an earlier optimum: a small initial barrier parameter
         and bound push, so IPOPT does not first push the iterate into the interior. It shares
-        the cold solver's derivative functions (0.1 s instead of a second Hessian build)."""
-        solver = self.nlp[0]
+        the cold solver's derivative functions."""
+        self.nlp  # noqa: B018
         spec, opts = self._spec
-        opts = dict(opts, **WARM_IPOPT, grad_f=solver.get_function("nlp_grad_f"),
-                    jac_g=solver.get_function("nlp_jac_g"))
-        if self.exact_hessian:
-            opts["hess_lag"] = solver.get_function("nlp_hess_l")
-        return ca.nlpsol(f"loop2_{self.structure.name}_warm", "ipopt", spec, opts)
+        return ca.nlpsol(f"loop2_{self.structure.name}_warm", "ipopt", spec,
+                         dict(opts, **WARM_IPOPT))
 
     @property
     def exact_hessian(self) -> bool:
@@ -335,3 +455,49 @@ class Loop2Problem:
         block_hi = np.concatenate([wide, np.full(3 * self.n, np.inf)])
         return (np.concatenate([self.rho_lo, -c_hi, np.tile(block_lo, self.m)]),
                 np.concatenate([self.rho_hi, c_hi, np.tile(block_hi, self.m)]))
+
+
+def determinant(a):
+    """det(a) of a square SX/MX matrix by Laplace expansion along the rows with each minor of
+    the lower rows computed once (n 2^(n-1) products: 352 SX instructions for 6 x 6 against
+    1992 for `casadi.det`, and a Hessian 2.8x smaller)."""
+    n = a.shape[0]
+    minors = {(j,): a[n - 1, j] for j in range(n)}
+    for r in range(n - 2, -1, -1):
+        new = {}
+        for cols in itertools.combinations(range(n), n - r):
+            acc = 0
+            for i, j in enumerate(cols):
+                term = a[r, j] * minors[cols[:i] + cols[i + 1:]]
+                acc = acc + term if i % 2 == 0 else acc - term
+            new[cols] = acc
+        minors = new
+    return minors[tuple(range(n))]
+
+
+def _triplet(sp: ca.Sparsity) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and columns of the nonzeros of `sp`, in its order."""
+    rows, cols = sp.get_triplet()
+    return np.array(rows, dtype=np.int64), np.array(cols, dtype=np.int64)
+
+
+def _nonzeros(matrix) -> ca.MX:
+    """The structural nonzeros of an MX matrix as a dense column (column-major order)."""
+    return ca.sparsity_cast(matrix, ca.Sparsity.dense(matrix.nnz(), 1))
+
+
+def _scatter(values, rows: np.ndarray, cols: np.ndarray, nrow: int, ncol: int) -> ca.MX:
+    """The sparse nrow x ncol MX matrix with values[t] at (rows[t], cols[t]); values at the
+    same place are summed."""
+    key = cols.astype(np.int64) * nrow + rows
+    uniq, inv = np.unique(key, return_inverse=True)
+    sp = ca.Sparsity.triplet(nrow, ncol, (uniq % nrow).tolist(), (uniq // nrow).tolist())
+    if len(uniq) == len(key):
+        order = np.empty(len(key), dtype=np.int64)
+        order[inv] = np.arange(len(key))
+        nz = values[order.tolist()]
+    else:
+        gather = ca.DM(ca.Sparsity.triplet(len(uniq), len(key), inv.tolist(),
+                                           list(range(len(key)))), 1.0)
+        nz = ca.mtimes(gather, values)
+    return ca.sparsity_cast(nz, sp)

@@ -118,11 +118,29 @@ class ChainModel:
         return self._function("jacobian", ("q", "rho"), [("J", self.jacobian_expr)])
 
     @cached_property
+    def jdot_qd_expr(self) -> ca.SX:
+        """Jd qd: the end effector's acceleration [a; wd] at qdd = 0, by a forward recursion over
+        the world frames (joint i's frame origin is fixed on link i-1 for a revolute joint and
+        slides along z_i for a prismatic one). A third fewer SX instructions than
+        differentiating J qd (6R: 518 against 781), and so a smaller loop-2 Hessian."""
+        qd = self.sym.qd
+        w, wd, a = ca.SX.zeros(3), ca.SX.zeros(3), ca.SX.zeros(3)
+        p_prev = self._world_frames[0][1]
+        for i, joint in enumerate(self.chain.joints):
+            rot_i, p_i = self._world_frames[i + 1]
+            r, zq = p_i - p_prev, rot_i[:, 2] * qd[i]
+            a = a + ca.cross(wd, r) + ca.cross(w, ca.cross(w, r))
+            if joint.type is JointType.R:
+                wd, w = wd + ca.cross(w, zq), w + zq
+            else:
+                a = a + 2 * ca.cross(w, zq)
+            p_prev = p_i
+        r = self._ee[1] - p_prev
+        return ca.vertcat(a + ca.cross(wd, r) + ca.cross(w, ca.cross(w, r)), wd)
+
+    @cached_property
     def jdot_qd(self) -> ca.Function:
-        s = self.sym
-        jqd = self.jacobian_expr @ s.qd
-        return self._function("jdot_qd", ("q", "qd", "rho"),
-                              [("Jd_qd", ca.jtimes(jqd, s.q, s.qd))])
+        return self._function("jdot_qd", ("q", "qd", "rho"), [("Jd_qd", self.jdot_qd_expr)])
 
     @cached_property
     def invdyn(self) -> ca.Function:

@@ -39,6 +39,11 @@ JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the lim
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
 LENGTH_KEYS = ("a", "b", "d")
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
+# IPOPT from a screened start: a smaller initial barrier parameter than IPOPT's 0.1 (the starts
+# solve the inverse kinematics at every keypoint). Measured on every 3rd 3T1R, every 40th 3T3R
+# and all 2T1R structures, 8 starts each: 25 / 20 / 12 % fewer iterations, as many or more
+# starts converged, the same best optimum for every structure (1e-4 was no better).
+COLD_IPOPT = {"ipopt.mu_init": 1e-3}
 # IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations)
 WARM_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
 
@@ -357,7 +362,7 @@ class Loop2Problem:
         opts = {"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol,
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
-                "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g,
+                "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g, **COLD_IPOPT,
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         if self.exact_hessian:

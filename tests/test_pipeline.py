@@ -236,6 +236,19 @@ def test_show_json(reference, capsys):
     assert main(["show", str(reference), "--structure", name, "--format", "json"]) == 0
     detail = json.loads(capsys.readouterr().out)
     assert detail["name"] == name and len(detail["joints"]) == 3
+    r = ResultsReader(reference).structure(name)
+    for i, joint in enumerate(detail["joints"]):  # use of the drive's limits, by hand
+        tau = r.tau[:, i]
+        assert joint["use_peak_torque"] == pytest.approx(
+            np.abs(tau).max() / r.limits["peak_torque"][i], rel=1e-12)
+        assert joint["use_rated_torque"] == pytest.approx(
+            np.sqrt(np.mean(tau**2)) / r.limits["rated_torque"][i], rel=1e-12)
+        assert joint["use_max_speed"] == pytest.approx(
+            np.abs(r.qd[:, i]).max() / r.limits["max_speed"][i], rel=1e-12)
+    assert main(["show", str(reference), "--structure", name]) == 0
+    text = capsys.readouterr().out
+    assert "max|tau|" in text and "tightest margin" in text
+    assert sum(line.strip().startswith(("1 ", "2 ", "3 ")) for line in text.splitlines()) == 3
 
 
 def test_plot_writes_pngs(reference, tmp_path):

@@ -37,14 +37,50 @@ def _detail(r) -> dict:
                 entry["rotor_inertia_kgm2"] = float(r.rotor_inertia_kgm2[i])
             if r.tau is not None:
                 entry["max_abs_tau"] = float(np.abs(r.tau[:, i]).max())
+            if r.tau is not None:
+                entry["rms_tau"] = float(np.sqrt(np.mean(r.tau[:, i] ** 2)))
             if r.qd is not None:
                 entry["max_abs_qd"] = float(np.abs(r.qd[:, i]).max())
+            # use of the drive's joint-side limits (efficiency not included; the margins are
+            # the selection's own constraint values, efficiency and power flow included)
+            for use, (value, limit) in {"use_peak_torque": ("max_abs_tau", "peak_torque"),
+                                        "use_rated_torque": ("rms_tau", "rated_torque"),
+                                        "use_max_speed": ("max_abs_qd", "max_speed")}.items():
+                lim = r.limits.get(limit)
+                if value in entry and lim is not None and np.size(lim) == len(r.motor):
+                    entry[use] = entry[value] / float(np.ravel(lim)[i])
             for key, margin in r.margins.items():
                 entry[f"margin_{key}"] = float(np.ravel(margin)[i]) \
                     if np.size(margin) == len(r.motor) else np.ravel(margin).tolist()
             joints.append(entry)
         out["joints"] = joints
     return out
+
+
+def _pct(j: dict, key: str) -> str:
+    return f"{100 * j[key]:5.0f}%" if key in j else f"{'-':>6}"
+
+
+def drive_table(joints: list[dict]) -> str:
+    """Per joint: motor and gear, then the largest |tau|, the RMS tau and the largest |qd|,
+    each with its share of the drive's joint-side limit, and the tightest selection margin."""
+    width = max(len(f"{j['motor']} + {j['gear']}") for j in joints)
+    head = (f"  {'joint':<6}{'drive':<{width}}  {'max|tau|':>9} {'peak':>6}  {'rms tau':>8} "
+            f"{'rated':>6}  {'max|qd|':>8} {'speed':>6}  tightest margin")
+    lines = [head, "  " + "-" * (len(head) - 2)]
+    for j in joints:
+        margins = {k[len("margin_"):]: v for k, v in j.items()
+                   if k.startswith("margin_") and isinstance(v, float) and math.isfinite(v)}
+        tight = min(margins, key=margins.get) if margins else None
+        lines.append(
+            f"  {j['joint']:<6}{j['motor'] + ' + ' + j['gear']:<{width}}  "
+            f"{j.get('max_abs_tau', math.nan):9.3g} {_pct(j, 'use_peak_torque')}  "
+            f"{j.get('rms_tau', math.nan):8.3g} {_pct(j, 'use_rated_torque')}  "
+            f"{j.get('max_abs_qd', math.nan):8.3g} {_pct(j, 'use_max_speed')}  "
+            + (f"{tight} {margins[tight]:.3g}" if tight else ""))
+    lines.append("  (N m or N, rad/s or m/s; % of the drive's joint-side limit; margins: "
+                 "1 - use of each selection constraint)")
+    return "\n".join(lines)
 
 
 @click.command()
@@ -78,10 +114,9 @@ def show(results, fmt, name):
              f"  {detail['message']}" if detail["message"] else ""]
     for key, value in detail.get("rho", {}).items():
         lines.append(f"  rho {key:<12} {value: .6f}")
-    for j in detail.get("joints", []):
-        extras = "  ".join(f"{k}={v:.3g}" for k, v in j.items()
-                           if isinstance(v, float))
-        lines.append(f"  joint {j['joint']}: motor {j['motor']}, gear {j['gear']}  {extras}")
+    joints = detail.get("joints", [])
+    if joints:
+        lines.append(drive_table(joints))
     for stage, seconds in detail["timings_s"].items():
         lines.append(f"  time {stage:<20} {seconds:8.3f} s")
     click.echo("\n".join(line for line in lines if line))

@@ -6,6 +6,7 @@ steps are batched numpy solves of the square task Jacobian (translational rows /
 
 from __future__ import annotations
 
+import casadi as ca
 import numpy as np
 
 from ..dof import TaskDoF
@@ -16,35 +17,50 @@ MAX_STEP = 0.3  # largest Newton step per joint (rad or m)
 
 
 class BatchKinematics:
-    """p (P, 3), R (P, 3, 3), J (P, 6, n) and Jd qd (P, 6) of a Loop2Problem for P configs."""
+    """p (P, 3), R (P, 3, 3), J (P, 6, n) and Jd qd (P, 6) of a Loop2Problem for P configs.
+
+    One mapped CasADi call per batch, numpy arrays bound by pointer (`Function.buffer()`), no
+    DM conversion: C-ordered (P, k) arrays are CasADi's k x P blocks. The functions have dense
+    outputs (the buffer receives nonzeros)."""
 
     def __init__(self, problem):
         self.problem = problem
         self.n = problem.n
-        self._maps: dict[tuple[str, int], object] = {}
+        self._buffers: dict[tuple[str, int], tuple] = {}
+        s = problem.model.sym
+        kin = problem.kin(s.q, s.rho)
+        self._f = {"kin": ca.Function("kin_dense", [s.q, s.rho], [ca.densify(v) for v in kin]),
+                   "jdq": ca.Function("jdq_dense", [s.q, s.qd, s.rho],
+                                      [ca.densify(problem.jdq(s.q, s.qd, s.rho))])}
 
-    def _map(self, name: str, count: int):
-        key = (name, count)
-        if key not in self._maps:
-            f = self.problem.kin if name == "kin" else self.problem.jdq
-            self._maps[key] = f.map(count)
-        return self._maps[key]
+    def _call(self, name: str, args: list[np.ndarray], outs: list[np.ndarray]) -> None:
+        key = (name, args[0].shape[0])
+        if key not in self._buffers:
+            self._buffers[key] = self._f[name].map(key[1]).buffer()
+        buf, trigger = self._buffers[key]
+        args = [np.ascontiguousarray(a, dtype=np.float64) for a in args]
+        for i, a in enumerate(args):
+            buf.set_arg(i, memoryview(a))
+        for i, o in enumerate(outs):
+            buf.set_res(i, memoryview(o))
+        trigger()
 
-    @staticmethod
-    def _rho(rho: np.ndarray, count: int) -> np.ndarray:
-        rho = np.asarray(rho, dtype=float)
-        return np.tile(rho[:, None], (1, count)) if rho.ndim == 1 else rho.T
+    def _rho(self, rho: np.ndarray, count: int) -> np.ndarray:
+        rho = np.asarray(rho, dtype=np.float64)
+        return np.broadcast_to(rho, (count, rho.size)) if rho.ndim == 1 else rho
 
     def pose_jacobian(self, q: np.ndarray, rho: np.ndarray):
         count = q.shape[0]
-        p, r9, jac = self._map("kin", count)(q.T, self._rho(rho, count))
-        rot = np.asarray(r9).T.reshape(count, 3, 3).transpose(0, 2, 1)
-        jac = np.asarray(jac).reshape(6, count, self.n).transpose(1, 0, 2)
-        return np.asarray(p).T, rot, jac
+        p, r9, jac = np.empty((count, 3)), np.empty((count, 9)), np.empty((count, self.n, 6))
+        self._call("kin", [q, self._rho(rho, count)], [p, r9, jac])
+        # each sample's R and J are column-major: C-ordered they are R^T and J^T
+        return p, r9.reshape(count, 3, 3).transpose(0, 2, 1), jac.transpose(0, 2, 1)
 
     def jdot_qd(self, q: np.ndarray, qd: np.ndarray, rho: np.ndarray) -> np.ndarray:
         count = q.shape[0]
-        return np.asarray(self._map("jdq", count)(q.T, qd.T, self._rho(rho, count))).T
+        out = np.empty((count, 6))
+        self._call("jdq", [q, qd, self._rho(rho, count)], [out])
+        return out
 
 
 def task_error(problem, p, rot, p_des, rot_des) -> np.ndarray:
@@ -86,8 +102,14 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         b = np.where(bad[:, None], 0.0, b)
     try:
         x = np.linalg.solve(a, b[:, :, None])[:, :, 0]
-    except np.linalg.LinAlgError:
-        x = np.einsum("kij,kj->ki", np.linalg.pinv(a), b)
+    except np.linalg.LinAlgError:  # some a is exactly singular: the pseudo-inverse for those
+        singular = np.linalg.det(a) == 0  # the same LU as solve's (a zero pivot)
+        x = np.empty_like(b)
+        try:
+            x[~singular] = np.linalg.solve(a[~singular], b[~singular][:, :, None])[:, :, 0]
+        except np.linalg.LinAlgError:
+            singular[:] = True
+        x[singular] = np.einsum("kij,kj->ki", np.linalg.pinv(a[singular]), b[singular])
     return np.where(bad[:, None], np.nan, x)
 
 

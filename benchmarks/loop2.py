@@ -14,13 +14,17 @@ catalog selection; round 3: the same +-5 %), warm-started from the previous roun
 candidates, on the cached NLP; printed as "warm" (both rounds together) with their IPOPT
 iterations, beside round 1's.
 
-Measured 2026-12-12 (2-core shared machine, load ~1, exact Hessian, S = 8, M = 20, N_T = 1000):
-planar_pick_place 11/11 feasible, median 0.86 s (max 1.6); scara_pick_place 36/36 feasible,
-median 1.11 s (max 2.6); handling_3t3r (12 evenly spaced + the industrial 6R) 7/13 feasible,
-median 6.4 s (feasible ones 6-20 s). With `hessian: limited-memory` the industrial 6R takes
-2.4 s, but most enumerated 3T3R structures stall at the iteration cap.
+Measured 2026-12-12, second session (2-core shared machine, load ~1, exact Hessian, S = 8,
+M = 20, N_T = 1000; `--limit 40` for 2T1R/3T1R, `--limit 33` for 3T3R): planar_pick_place
+11/11 feasible, median 0.62 s (max 1.19); scara_pick_place 36/36 feasible, median 0.96 s (max
+1.76); handling_3t3r (33 evenly spaced + the industrial 6R) 13/34 feasible, median 4.58 s (max
+9.3); after the faster start generation (274d6b2) 3T1R 0.87-1.03 s in three runs, 3T3R 4.26
+s, 2T1R 0.52 s. First session, before the per-keypoint derivatives and mu_init 1e-3: 0.86 /
+1.11 / 6.4 s.
+With `hessian: limited-memory` the industrial 6R took 2.4 s, but most enumerated 3T3R
+structures stalled at the iteration cap.
 
-Measured with `--limit 6 --rounds 3` (planar, scara) and `--limit 4 --rounds 3` (3T3R), same
+Measured (first session) with `--limit 6 --rounds 3` (planar, scara) and `--limit 4 --rounds 3` (3T3R), same
 machine: round 1 median 1.08 / 1.00 / 6.5 s per structure (planar / scara / 3T3R), rounds 2
 and 3 together median 0.16 / 0.10 / 2.4 s (max 0.34 / 0.21 / 3.3 s), IPOPT iterations of
 rounds 2-3 about 5-20 % of round 1's (e.g. X6RRRRRR 61 vs 242, S3PRP2 10 vs 601).

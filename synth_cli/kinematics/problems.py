@@ -23,7 +23,7 @@ from ..task.trajectory import Trajectory
 from .ik import BatchKinematics
 from .nlp import Loop2Problem
 
-MAX_PROBLEMS = 2  # a worker runs one structure at a time; a 6-joint NLP holds ~150 MB
+MAX_PROBLEMS = 2  # a worker runs one structure at a time; a 6-joint NLP holds ~17 MB
 
 _cache: collections.OrderedDict[tuple[str, str], tuple[Loop2Problem, BatchKinematics]] = \
     collections.OrderedDict()

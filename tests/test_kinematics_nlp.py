@@ -17,7 +17,8 @@ from synth_cli.task import build_trajectory, load_task
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 CASES = {"planar": ("planar_pick_place.yaml", examples.planar_rrr),
-         "scara": ("scara_pick_place.yaml", examples.scara_rrpr)}
+         "scara": ("scara_pick_place.yaml", examples.scara_rrpr),
+         "industrial": ("handling_3t3r.yaml", examples.industrial_6r)}
 
 
 @pytest.mark.parametrize("n", range(1, 7))
@@ -34,9 +35,12 @@ def _dense(value) -> np.ndarray:
     return np.array(ca.DM(value).full())
 
 
-@pytest.mark.parametrize("weights", [None, {"condition": 0.3, "joint_velocity": 0.2,
-                                            "size": 0.0}])
-@pytest.mark.parametrize("case", sorted(CASES))
+WEIGHTS = {"condition": 0.3, "joint_velocity": 0.2, "size": 0.0}
+
+
+@pytest.mark.parametrize(("case", "weights"), [("planar", None), ("planar", WEIGHTS),
+                                               ("scara", None), ("scara", WEIGHTS),
+                                               ("industrial", None)])
 def test_nlp_derivatives_equal_casadi_ad(case, weights):
     """grad_f, jac_g and the Hessian of the Lagrangian that IPOPT gets equal the ones CasADi
     derives itself from the NLP's f and g (expanded to SX), at random points and multipliers;

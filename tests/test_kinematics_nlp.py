@@ -70,3 +70,30 @@ def test_nlp_derivatives_equal_casadi_ad(case, weights):
                 a, b = _dense(a), _dense(b)
                 assert a.shape == b.shape
                 np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-10 * np.abs(b).max())
+
+
+@pytest.mark.parametrize(("case", "weights"), [("planar", WEIGHTS), ("scara", None),
+                                               ("industrial", WEIGHTS)])
+def test_nlp_objective_equals_reported_terms(case, weights):
+    """The NLP's objective (lifted torques, per-keypoint parts plus the size term) equals the
+    reported total (model torques) where the lifted torques are the model's, as `pack` sets
+    them: the two codings of the weighted objective agree."""
+    from synth_cli.kinematics.problems import cached_problem
+    from synth_cli.kinematics.starts import generate_starts
+
+    task_file, make = CASES[case]
+    task = load_task(TASKS / task_file)
+    if weights:
+        task = dataclasses.replace(task, objective=dataclasses.replace(task.objective,
+                                                                       **weights))
+    problem, kin, _ = cached_problem(make(), task, build_trajectory(task))
+    solver, terms, *_ = problem.nlp
+    links = NominalLinks(2.0, 0.9)
+    starts, _ = generate_starts(problem, kin, np.random.default_rng(3), 3)
+    assert starts
+    for st in starts:
+        x = problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links)
+        p = problem.parameters(links, st.sign)
+        f = float(solver.get_function("nlp_f")(x, p))
+        total = float(terms(x, links.vector(problem.n))[4])
+        assert f == pytest.approx(total, rel=1e-10, abs=1e-12)

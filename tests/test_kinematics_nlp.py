@@ -1,6 +1,7 @@
-"""The loop-2 NLP's hand-assembled derivatives (per-keypoint functions mapped and scattered
-into the sparse Jacobian and Hessian) against CasADi's own derivatives of the same NLP, and the
-memoized determinant against numpy."""
+"""Loop-2 internals: the NLP's hand-assembled derivatives (per-keypoint functions mapped and
+scattered into the sparse Jacobian and Hessian) against CasADi's own derivatives of the same
+NLP, its objective against the reported terms, the memoized determinant against numpy, and the
+buffer-bound batched kinematics against plain CasADi calls, also from two threads."""
 
 from __future__ import annotations
 
@@ -97,3 +98,51 @@ def test_nlp_objective_equals_reported_terms(case, weights):
         f = float(solver.get_function("nlp_f")(x, p))
         total = float(terms(x, links.vector(problem.n))[4])
         assert f == pytest.approx(total, rel=1e-10, abs=1e-12)
+
+
+def test_batch_kinematics_equal_casadi_calls_and_thread_safe():
+    import threading
+
+    from synth_cli.kinematics.ik import BatchKinematics
+
+    task_file, make = CASES["industrial"]
+    task = load_task(TASKS / task_file)
+    problem = Loop2Problem(make(), task, build_trajectory(task))
+    kin = BatchKinematics(problem)
+    rng = np.random.default_rng(11)
+    rho = (problem.rho_lo + problem.rho_hi) / 2
+    batches = [rng.uniform(-2, 2, (64, problem.n)) for _ in range(8)]
+
+    def reference(q):
+        p, r, j = [], [], []
+        for qi in q:
+            pi, r9, ji = problem.kin(qi, rho)
+            p.append(np.asarray(pi).ravel())
+            r.append(np.asarray(r9).reshape(3, 3, order="F"))
+            j.append(np.asarray(ji))
+        return np.array(p), np.array(r), np.array(j)
+    expected = [reference(q) for q in batches]
+    for q, want in zip(batches, expected):
+        for got, ref in zip(kin.pose_jacobian(q, rho), want):
+            np.testing.assert_allclose(got, ref, rtol=0, atol=1e-14)
+    qd = rng.normal(size=(64, problem.n))
+    jdq = np.array([np.asarray(problem.jdq(qi, qdi, rho)).ravel()
+                    for qi, qdi in zip(batches[0], qd)])
+    np.testing.assert_allclose(kin.jdot_qd(batches[0], qd, rho), jdq, rtol=0, atol=1e-12)
+
+    errors = []
+
+    def worker(order):
+        for _ in range(20):
+            for k in order:
+                got = kin.pose_jacobian(batches[k], rho)
+                if not all(np.allclose(g, w, rtol=0, atol=1e-14)
+                           for g, w in zip(got, expected[k])):
+                    errors.append(k)
+    threads = [threading.Thread(target=worker, args=(order,))
+               for order in (range(8), range(7, -1, -1))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors

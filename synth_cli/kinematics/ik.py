@@ -6,6 +6,8 @@ steps are batched numpy solves of the square task Jacobian (translational rows /
 
 from __future__ import annotations
 
+import threading
+
 import casadi as ca
 import numpy as np
 
@@ -27,6 +29,7 @@ class BatchKinematics:
         self.problem = problem
         self.n = problem.n
         self._buffers: dict[tuple[str, int], tuple] = {}
+        self._lock = threading.Lock()  # a buffer holds its argument pointers: one call at a time
         s = problem.model.sym
         kin = problem.kin(s.q, s.rho)
         self._f = {"kin": ca.Function("kin_dense", [s.q, s.rho], [ca.densify(v) for v in kin]),
@@ -35,15 +38,16 @@ class BatchKinematics:
 
     def _call(self, name: str, args: list[np.ndarray], outs: list[np.ndarray]) -> None:
         key = (name, args[0].shape[0])
-        if key not in self._buffers:
-            self._buffers[key] = self._f[name].map(key[1]).buffer()
-        buf, trigger = self._buffers[key]
         args = [np.ascontiguousarray(a, dtype=np.float64) for a in args]
-        for i, a in enumerate(args):
-            buf.set_arg(i, memoryview(a))
-        for i, o in enumerate(outs):
-            buf.set_res(i, memoryview(o))
-        trigger()
+        with self._lock:
+            if key not in self._buffers:
+                self._buffers[key] = self._f[name].map(key[1]).buffer()
+            buf, trigger = self._buffers[key]
+            for i, a in enumerate(args):
+                buf.set_arg(i, memoryview(a))
+            for i, o in enumerate(outs):
+                buf.set_res(i, memoryview(o))
+            trigger()
 
     def _rho(self, rho: np.ndarray, count: int) -> np.ndarray:
         rho = np.asarray(rho, dtype=np.float64)

@@ -171,11 +171,39 @@ def test_sigint_stops_cleanly_and_says_how_to_resume(reference, tmp_path):
     _, err = proc.communicate(timeout=120)
     if proc.returncode == 0:
         pytest.skip("the run finished before the interrupt arrived")
-    assert proc.returncode == 130
-    assert "--resume" in err and "Traceback" not in err
+    assert proc.returncode == 130 and "Traceback" not in err
+    if "are complete" in err:  # the interrupt came while the ranking was printed
+        assert digest(out) == digest(reference)
+        return
+    assert "--resume" in err
     ResultsReader(out)
     assert subprocess.run([*cmd, "--resume"], capture_output=True, timeout=600).returncode == 0
     assert digest(out) == digest(reference)
+
+
+def test_interrupt_while_the_final_file_is_written(reference, tmp_path, monkeypatch, capsys):
+    """Ctrl-C after the last structure, while the complete file is written: exit 130 with the
+    resume hint, no temporary file left, the file on disk opens, and --resume finishes it."""
+    from synth_cli.results import writer as writer_module
+
+    real = writer_module.ResultsWriter._write_file
+
+    def interrupted(self, tmp, complete):
+        if complete:
+            real(self, tmp, complete)  # the temporary file exists when the interrupt comes
+            raise KeyboardInterrupt
+        real(self, tmp, complete)
+    monkeypatch.setattr(writer_module.ResultsWriter, "_write_file", interrupted)
+    with pytest.raises(SystemExit) as exc:
+        run(tmp_path, "f.h5", "--workers", "1")
+    assert exc.value.code == 130
+    err = capsys.readouterr().err
+    assert "--resume" in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+    ResultsReader(tmp_path / "f.h5")
+    monkeypatch.setattr(writer_module.ResultsWriter, "_write_file", real)
+    assert run(tmp_path, "f.h5", "--workers", "1", "--resume") == 0
+    assert digest(tmp_path / "f.h5") == digest(reference)
 
 
 def _free_port() -> int:

@@ -55,10 +55,15 @@ def run(task, output, workers, scheduler, seed, resume, overwrite, structure_nam
     except Interrupted as exc:
         click.echo(f"synth: {exc}", err=True)
         raise SystemExit(130)
-    click.echo(ranking_table([(r.name, r.status.value, r.objective, r.message)
-                              for r in summary.ranking]))
-    counts = summary.counts()
-    click.echo(f"\n{len(summary.ranking)} structures: {counts['ok']} ok, "
-               f"{counts['infeasible']} infeasible, {counts['failed']} failed; "
-               f"{summary.computed} computed, {summary.skipped} already done; "
-               f"{summary.wall_s:.1f} s. Results: {summary.output}")
+    try:
+        click.echo(ranking_table([(r.name, r.status.value, r.objective, r.message)
+                                  for r in summary.ranking]))
+        counts = summary.counts()
+        click.echo(f"\n{len(summary.ranking)} structures: {counts['ok']} ok, "
+                   f"{counts['infeasible']} infeasible, {counts['failed']} failed; "
+                   f"{summary.computed} computed, {summary.skipped} already done; "
+                   f"{summary.wall_s:.1f} s. Results: {summary.output}")
+    except KeyboardInterrupt:
+        click.echo(f"synth: interrupted after the run finished; the results in "
+                   f"{summary.output} are complete", err=True)
+        raise SystemExit(130) from None

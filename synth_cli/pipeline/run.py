@@ -199,6 +199,9 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
         if bar is not None:
             bar.close()
         executor.close()
-    writer.finalize()
+    try:
+        writer.finalize()
+    except KeyboardInterrupt:  # every structure is done; --resume only writes the final file
+        raise Interrupted(options.output, len(writer.done()), len(names)) from None
     return RunSummary(output=options.output, ranking=writer.ranking(), computed=computed,
                       skipped=len(names) - len(todo), wall_s=time.monotonic() - start)

@@ -152,6 +152,16 @@ class ResultsWriter:
     def rebuild(self, complete: bool) -> None:
         start = time.monotonic()
         tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp")
+        try:
+            self._write_file(tmp, complete)
+        except BaseException:  # Ctrl-C or a full disk: the previous file stays, no debris
+            tmp.unlink(missing_ok=True)
+            raise
+        os.replace(tmp, self.path)
+        self._last_rebuild = time.monotonic()
+        self._rebuild_cost = self._last_rebuild - start
+
+    def _write_file(self, tmp: Path, complete: bool) -> None:
         with h5py.File(tmp, "w") as f:
             _write_header(f, self.header, complete)
             group = f.create_group(L.STRUCTURES)
@@ -165,9 +175,6 @@ class ResultsWriter:
                                                         dtype=object), dtype=L.STR)
             rank.create_dataset("objective", data=np.array([r.objective for r in ranked],
                                                            dtype=np.float64))
-        os.replace(tmp, self.path)
-        self._last_rebuild = time.monotonic()
-        self._rebuild_cost = self._last_rebuild - start
 
     def finalize(self) -> None:
         """Write the complete file and remove the shards."""

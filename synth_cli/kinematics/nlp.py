@@ -329,9 +329,9 @@ class Loop2Problem:
         lin = self._linear
         n_lin = lin.size1()
 
-        def constraints(gk):  # (neq + 2, M) -> the NLP's order
-            return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T)
-        g = ca.vertcat(constraints(loc["g"].map(m, shared, [False])(*args)), lin @ x)
+        def constraints(gk):  # mapped local g (neq + 2, M) -> the NLP's g
+            return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T, lin @ x)
+        g = constraints(loc["g"].map(m, shared, [False])(*args))
         rho_sx = ca.SX.sym("rho", nr)
         size_sx = self._size(rho_sx)
         f0 = self.task.objective.size * size_sx / self.length_m
@@ -347,8 +347,9 @@ class Loop2Problem:
                                      ca.vec(grad_k[nrc:, :])))
         grad_f = ca.Function("nlp_grad_f", [x, p], [f, grad], ["x", "p"], ["f", "grad_f_x"])
 
-        # Jacobian: every nonzero of the mapped local Jacobians has one place
-        _, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
+        # Jacobian: every nonzero of the mapped local Jacobians has one place; g comes from
+        # the same mapped call (nlp_jac_g returns both)
+        g_k, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
         jr, jc = _triplet(loc["jac"].sparsity_out(1))
         lr, lc = _triplet(lin.sparsity())
         rows = [self._rows(k)[jr] for k in range(m)] + [m * (neq + 2) + lr]
@@ -356,7 +357,8 @@ class Loop2Problem:
         values = ca.vertcat(_nonzeros(jac_k), ca.DM(lin.nonzeros()))
         jac = _scatter(values, np.concatenate(rows), np.concatenate(cols),
                        g.numel(), self.nx)
-        jac_g = ca.Function("nlp_jac_g", [x, p], [g, jac], ["x", "p"], ["g", "jac_g_x"])
+        jac_g = ca.Function("nlp_jac_g", [x, p], [constraints(g_k), jac], ["x", "p"],
+                            ["g", "jac_g_x"])
 
         s = self.task.solver
         opts = {"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol,

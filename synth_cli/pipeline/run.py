@@ -190,7 +190,8 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
             computed += 1
             if bar is not None:
                 bar.update(1)
-    except KeyboardInterrupt:
+        writer.finalize()
+    except KeyboardInterrupt:  # also while the final file is written: --resume completes it
         writer.rebuild(complete=False)
         raise Interrupted(options.output, len(writer.done()), len(names)) from None
     finally:
@@ -199,9 +200,5 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
         if bar is not None:
             bar.close()
         executor.close()
-    try:
-        writer.finalize()
-    except KeyboardInterrupt:  # every structure is done; --resume only writes the final file
-        raise Interrupted(options.output, len(writer.done()), len(names)) from None
     return RunSummary(output=options.output, ranking=writer.ranking(), computed=computed,
                       skipped=len(names) - len(todo), wall_s=time.monotonic() - start)

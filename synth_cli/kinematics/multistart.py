@@ -12,7 +12,7 @@ import numpy as np
 
 from ..structures import Structure
 from ..task.schema import Task
-from ..task.trajectory import Trajectory, build_trajectory, rot_rpy
+from ..task.trajectory import Trajectory, build_trajectory
 from .ik import BatchKinematics, check_trajectory, trajectory_ik
 from .nlp import Loop2Problem
 from .nominal import NominalLinks
@@ -127,10 +127,7 @@ def _candidate(problem: Loop2Problem, kin: BatchKinematics, terms, rec: StartRec
     base = tuple((key, float(values[v]) if isinstance(v, str) else float(v))
                  for key, v in (("x", base_pl.x), ("y", base_pl.y), ("z", base_pl.z),
                                 ("yaw", base_pl.yaw)))
-    b = dict(base)
-    transform = np.eye(4)
-    transform[:3, :3] = rot_rpy(0.0, 0.0, b["yaw"])
-    transform[:3, 3] = (b["x"], b["y"], b["z"])
+    transform = base_pl.matrix(values)
     chain = dataclasses.replace(problem.chain, joints=joints, nominal=rho_named)
     return Candidate(chain=chain,
                      rho=rho_named, base=base, base_transform=transform, t_s=problem.traj.t_s,

@@ -37,7 +37,6 @@ def _detail(r) -> dict:
                 entry["rotor_inertia_kgm2"] = float(r.rotor_inertia_kgm2[i])
             if r.tau is not None:
                 entry["max_abs_tau"] = float(np.abs(r.tau[:, i]).max())
-            if r.tau is not None:
                 entry["rms_tau"] = float(np.sqrt(np.mean(r.tau[:, i] ** 2)))
             if r.qd is not None:
                 entry["max_abs_qd"] = float(np.abs(r.qd[:, i]).max())

@@ -49,7 +49,8 @@ class BatchKinematics:
                 buf.set_res(i, memoryview(o))
             trigger()
 
-    def _rho(self, rho: np.ndarray, count: int) -> np.ndarray:
+    @staticmethod
+    def _rho(rho: np.ndarray, count: int) -> np.ndarray:
         rho = np.asarray(rho, dtype=np.float64)
         return np.broadcast_to(rho, (count, rho.size)) if rho.ndim == 1 else rho
 

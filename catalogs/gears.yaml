@@ -1,7 +1,8 @@
 # Gears for revolute joints. Values as printed in the source named per entry; fields marked
 # `estimate:` are not printed (the reason is given). Keys: name, type (strain-wave | planetary),
 # ratio, rated_torque, repeated_peak_torque, momentary_peak_torque, max_input_speed,
-# input_inertia, efficiency, mass, source, notes (optional).
+# input_inertia, efficiency, mass, diameter and length (housing; optional, see README.md), source,
+# notes (optional).
 # Harmonic Drive values are SECONDARY (a hand transcription of Harmonic Drive SE tables, HDS:
 # github AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a); no efficiency is
 # given there. Beckhoff planetary values are from the vendor's infosys pages; T2B (maximum
@@ -18,6 +19,8 @@ gears:
     input_inertia: 0.08e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.53 kg
+    diameter: {value: 69.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 34.8 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "RD gearbox_db CSF-11-50-2A-R agrees on 3.5/8.3/17/8500"
   - name: Harmonic Drive CSG-14-50
@@ -30,6 +33,8 @@ gears:
     input_inertia: 0.033e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.52 kg
+    diameter: {value: 69.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 34.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
   - name: Harmonic Drive CSG-14-80
     type: strain-wave
@@ -41,6 +46,8 @@ gears:
     input_inertia: 0.033e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.52 kg
+    diameter: {value: 69.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 34.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "momentary peak 58 Nm disagrees with the SHG-14 row of the same file (61/70)"
   - name: Harmonic Drive CSG-14-100
@@ -53,6 +60,8 @@ gears:
     input_inertia: 0.033e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.52 kg
+    diameter: {value: 69.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 34.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "momentary peak 58 Nm disagrees with the SHG-14 row of the same file (61/70)"
   - name: Harmonic Drive CSG-20-50
@@ -65,6 +74,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
+    diameter: {value: 85.4 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 42.7 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "standard weight"
   - name: Harmonic Drive CSG-20-80
@@ -77,6 +88,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
+    diameter: {value: 85.4 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 42.7 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "standard weight"
   - name: Harmonic Drive CSG-20-100
@@ -89,6 +102,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
+    diameter: {value: 85.4 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 42.7 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "standard weight"
   - name: Harmonic Drive CSG-20-120
@@ -101,6 +116,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
+    diameter: {value: 85.4 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 42.7 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "standard weight"
   - name: Harmonic Drive CSG-20-160
@@ -113,6 +130,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
+    diameter: {value: 85.4 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 42.7 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "standard weight"
   - name: Harmonic Drive SHG-17-50
@@ -125,6 +144,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
+    diameter: {value: 86.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 43.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft; momentary peaks disagree with the CSG-17 rows of the same file"
   - name: Harmonic Drive SHG-17-80
@@ -137,6 +158,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
+    diameter: {value: 86.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 43.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft; momentary peaks disagree with the CSG-17 rows of the same file"
   - name: Harmonic Drive SHG-17-100
@@ -149,6 +172,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
+    diameter: {value: 86.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 43.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft; momentary peaks disagree with the CSG-17 rows of the same file"
   - name: Harmonic Drive SHG-17-120
@@ -161,6 +186,8 @@ gears:
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
+    diameter: {value: 86.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 43.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft; momentary peaks disagree with the CSG-17 rows of the same file"
   - name: Harmonic Drive SHG-25-50
@@ -173,6 +200,8 @@ gears:
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
+    diameter: {value: 110.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 55.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-25-80
@@ -185,6 +214,8 @@ gears:
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
+    diameter: {value: 110.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 55.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-25-100
@@ -197,6 +228,8 @@ gears:
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
+    diameter: {value: 110.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 55.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-25-120
@@ -209,6 +242,8 @@ gears:
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
+    diameter: {value: 110.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 55.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-25-160
@@ -221,6 +256,8 @@ gears:
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
+    diameter: {value: 110.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 55.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-32-50
@@ -233,6 +270,8 @@ gears:
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
+    diameter: {value: 142.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 71.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-32-80
@@ -245,6 +284,8 @@ gears:
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
+    diameter: {value: 142.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 71.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-32-100
@@ -257,6 +298,8 @@ gears:
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
+    diameter: {value: 142.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 71.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-32-120
@@ -269,6 +312,8 @@ gears:
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
+    diameter: {value: 142.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 71.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Harmonic Drive SHG-32-160
@@ -281,6 +326,8 @@ gears:
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
+    diameter: {value: 142.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 0.5 x diameter (strain-wave)"}
+    length: {value: 71.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 0.5 x diameter)"}
     source: "HDS (AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a3366d98e99cdcad88013f568199a9ba2) [secondary]"
     notes: "hollow shaft"
   - name: Beckhoff TP004 MF i=4
@@ -293,6 +340,8 @@ gears:
     input_inertia: 0.25 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
+    diameter: {value: 66.7 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 100.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html"
   - name: Beckhoff TP004 MF i=5
     type: planetary
@@ -304,6 +353,8 @@ gears:
     input_inertia: 0.21 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
+    diameter: {value: 66.7 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 100.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html"
   - name: Beckhoff TP004 MF i=7
     type: planetary
@@ -315,6 +366,8 @@ gears:
     input_inertia: 0.18 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
+    diameter: {value: 66.7 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 100.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html"
   - name: Beckhoff TP004 MF i=8
     type: planetary
@@ -326,6 +379,8 @@ gears:
     input_inertia: 0.18 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
+    diameter: {value: 66.7 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 100.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html"
   - name: Beckhoff TP004 MF i=10
     type: planetary
@@ -337,6 +392,8 @@ gears:
     input_inertia: 0.17 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
+    diameter: {value: 66.7 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 100.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html"
   - name: Beckhoff TP010 MF i=4
     type: planetary
@@ -348,6 +405,8 @@ gears:
     input_inertia: 0.78 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
+    diameter: {value: 93.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 139.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html"
   - name: Beckhoff TP010 MF i=5
     type: planetary
@@ -359,6 +418,8 @@ gears:
     input_inertia: 0.62 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
+    diameter: {value: 93.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 139.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html"
   - name: Beckhoff TP010 MF i=7
     type: planetary
@@ -370,6 +431,8 @@ gears:
     input_inertia: 0.48 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
+    diameter: {value: 93.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 139.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html"
   - name: Beckhoff TP010 MF i=8
     type: planetary
@@ -381,6 +444,8 @@ gears:
     input_inertia: 0.48 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
+    diameter: {value: 93.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 139.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html"
   - name: Beckhoff TP010 MF i=10
     type: planetary
@@ -392,6 +457,8 @@ gears:
     input_inertia: 0.4 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
+    diameter: {value: 93.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 139.6 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html"
   - name: Beckhoff NPS015 MF i=3
     type: planetary
@@ -403,6 +470,8 @@ gears:
     input_inertia: 0.34 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
+    diameter: {value: 72.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 108.8 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html"
   - name: Beckhoff NPS015 MF i=4
     type: planetary
@@ -414,6 +483,8 @@ gears:
     input_inertia: 0.28 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
+    diameter: {value: 72.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 108.8 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html"
   - name: Beckhoff NPS015 MF i=5
     type: planetary
@@ -425,6 +496,8 @@ gears:
     input_inertia: 0.26 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
+    diameter: {value: 72.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 108.8 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html"
   - name: Beckhoff NPS015 MF i=7
     type: planetary
@@ -436,6 +509,8 @@ gears:
     input_inertia: 0.24 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
+    diameter: {value: 72.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 108.8 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html"
   - name: Beckhoff NPS015 MF i=8
     type: planetary
@@ -447,6 +522,8 @@ gears:
     input_inertia: 0.23 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
+    diameter: {value: 72.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 108.8 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html"
   - name: Beckhoff NPS015 MF i=10
     type: planetary
@@ -458,4 +535,6 @@ gears:
     input_inertia: 0.23 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
+    diameter: {value: 72.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 1.5 x diameter (planetary)"}
+    length: {value: 108.8 mm, estimate: "not printed; housing rule of catalogs/README.md (length 1.5 x diameter)"}
     source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html"

@@ -1,6 +1,7 @@
 # Linear drives (ball-screw axes) for prismatic joints. Keys: name, type (ball-screw), lead,
 # rated_force, peak_force, max_speed, efficiency, mass, inertia (screw inertia at the motor
-# shaft), source, notes. Force ratings: the catalogues print the screw's basic dynamic load
+# shaft), diameter and length (the axis body as a cylinder along the joint axis; optional, see
+# README.md), source, notes. Force ratings: the catalogues print the screw's basic dynamic load
 # rating Ca (a life rating for 10^6 revolutions) and static rating C0a, not a thermal
 # continuous force; Ca is used as the rated force and C0a as the peak force, both marked as
 # estimates. Efficiency: HIWIN gives 0.85-0.95 for normal operation (HW-BS section 3.7); 0.90
@@ -20,6 +21,8 @@ linear_drives:
     max_speed: 550 mm/s
     efficiency: {value: 0.90, estimate: "middle of HIWIN's 0.85-0.95"}
     mass: 1.5 kg
+    diameter: {value: 56.4 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 and the rail length"}
+    length: {value: 150 mm, derived: "the rail length of the entry, the axis body along the joint axis"}
     inertia: {value: 2.4e-6 kg m^2, estimate: "d12 screw: 2.96e-4 x (12/14)^4 kg cm^2/mm x 150 mm"}
     source: "HW-C section 3.3.1, 3.3.2, 3.3.6 (P grade, block A1, rail 150 mm)"
   - name: HIWIN KK6010P rail 150
@@ -30,6 +33,8 @@ linear_drives:
     max_speed: 1100 mm/s
     efficiency: {value: 0.90, estimate: "middle of HIWIN's 0.85-0.95"}
     mass: 1.5 kg
+    diameter: {value: 56.4 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 and the rail length"}
+    length: {value: 150 mm, derived: "the rail length of the entry, the axis body along the joint axis"}
     inertia: {value: 2.4e-6 kg m^2, estimate: "d12 screw: 2.96e-4 x (12/14)^4 kg cm^2/mm x 150 mm"}
     source: "HW-C section 3.3 (P grade, rail 150 mm; mass as KK6005)"
   - name: HIWIN KK8610P rail 340
@@ -40,6 +45,8 @@ linear_drives:
     max_speed: 740 mm/s
     efficiency: {value: 0.90, estimate: "middle of HIWIN's 0.85-0.95"}
     mass: 5.7 kg
+    diameter: {value: 73.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 and the rail length"}
+    length: {value: 340 mm, derived: "the rail length of the entry, the axis body along the joint axis"}
     inertia: {value: 1.33e-5 kg m^2, estimate: "d15 screw: 2.96e-4 x (15/14)^4 kg cm^2/mm x 340 mm"}
     source: "HW-C section 3.3 (P grade, rail 340 mm; stroke/mass mapping inferred: the table header follows the data)"
   - name: HIWIN KK8620P rail 340
@@ -50,6 +57,8 @@ linear_drives:
     max_speed: 1480 mm/s
     efficiency: {value: 0.90, estimate: "middle of HIWIN's 0.85-0.95"}
     mass: 5.7 kg
+    diameter: {value: 73.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 and the rail length"}
+    length: {value: 340 mm, derived: "the rail length of the entry, the axis body along the joint axis"}
     inertia: {value: 1.33e-5 kg m^2, estimate: "d15 screw: 2.96e-4 x (15/14)^4 kg cm^2/mm x 340 mm"}
     source: "HW-C section 3.3 (P grade, rail 340 mm; mass as KK8610, inferred mapping)"
   - name: THK SKR3306A rail 150
@@ -60,6 +69,8 @@ linear_drives:
     max_speed: 600 mm/s
     efficiency: {value: 0.90, estimate: "HIWIN's 0.85-0.95 range (no THK value read)"}
     mass: 1.7 kg
+    diameter: {value: 60.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 and the rail length"}
+    length: {value: 150 mm, derived: "the rail length of the entry, the axis body along the joint axis"}
     inertia: {value: 3.3e-6 kg m^2, estimate: "OD 13 screw: 2.96e-4 x (13/14)^4 kg cm^2/mm x 150 mm"}
     source: "THK A-417..A-423, B-292 (type A, rail 150 mm)"
   - name: THK SKR3310A rail 150
@@ -70,6 +81,8 @@ linear_drives:
     max_speed: 1000 mm/s
     efficiency: {value: 0.90, estimate: "HIWIN's 0.85-0.95 range (no THK value read)"}
     mass: 1.7 kg
+    diameter: {value: 60.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 and the rail length"}
+    length: {value: 150 mm, derived: "the rail length of the entry, the axis body along the joint axis"}
     inertia: {value: 3.3e-6 kg m^2, estimate: "OD 13 screw: 2.96e-4 x (13/14)^4 kg cm^2/mm x 150 mm"}
     source: "THK A-418, A-423 (type A, rail 150 mm)"
   - name: THK SKR3320A rail 150
@@ -80,5 +93,7 @@ linear_drives:
     max_speed: 2000 mm/s
     efficiency: {value: 0.90, estimate: "HIWIN's 0.85-0.95 range (no THK value read)"}
     mass: 1.7 kg
+    diameter: {value: 60.1 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 and the rail length"}
+    length: {value: 150 mm, derived: "the rail length of the entry, the axis body along the joint axis"}
     inertia: {value: 3.3e-6 kg m^2, estimate: "OD 13 screw: 2.96e-4 x (13/14)^4 kg cm^2/mm x 150 mm"}
     source: "THK A-418, A-423 (type A, rail 150 mm)"

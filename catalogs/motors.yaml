@@ -2,7 +2,7 @@
 # `source`), or carries `derived:` (computed from printed values, the rule is given) or
 # `estimate:` (not printed; the reason is given). Units are part of every value.
 # Keys: name, vendor, source, rated_torque (continuous), peak_torque, rated_speed (optional),
-# max_speed, rotor_inertia, mass, diameter (optional), length (optional), notes (optional).
+# max_speed, rotor_inertia, mass, diameter (optional), length (optional; housing, see README.md), notes (optional).
 motors:
   - name: maxon EC 45 flat 30 W 24 V (339281)
     vendor: maxon
@@ -13,6 +13,7 @@ motors:
     max_speed: {value: 4380 rpm, derived: "no-load speed at 24 V, the speed limit at that supply"}
     rotor_inertia: 9.25e-6 kg m^2
     mass: 0.075 kg
+    length: {value: 13.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 with the printed diameter"}
     diameter: 42.9 mm
   - name: maxon EC 45 flat 50 W 24 V (651606..651613)
     vendor: maxon
@@ -23,6 +24,7 @@ motors:
     max_speed: {value: 6250 rpm, derived: "no-load speed at 24 V (mechanical limit 10 000 rpm)"}
     rotor_inertia: 135 g cm^2
     mass: {value: 0.109 kg, estimate: "not in the rows read; the 30 W EC 45 flat mass 0.075 kg scaled by the rotor-inertia ratio 135/92.5"}
+    length: {value: 18.3 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 with the printed diameter"}
     diameter: 43.5 mm
   - name: maxon EC 45 flat 50 W 48 V (651606..651613)
     vendor: maxon
@@ -33,6 +35,7 @@ motors:
     max_speed: {value: 5830 rpm, derived: "no-load speed at 48 V from k_T 78.6 mNm/A: k_n = 30000/(pi k_T) = 121.5 rpm/V"}
     rotor_inertia: 135 g cm^2
     mass: {value: 0.109 kg, estimate: "not in the rows read; the 30 W EC 45 flat mass 0.075 kg scaled by the rotor-inertia ratio 135/92.5"}
+    length: {value: 18.3 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 with the printed diameter"}
     diameter: 43.5 mm
   - name: maxon EC 45 flat 70 W 24 V
     vendor: maxon
@@ -43,6 +46,7 @@ motors:
     max_speed: {value: 5600 rpm, derived: "no-load speed at 24 V (mechanical limit 10 000 rpm)"}
     rotor_inertia: 181 g cm^2
     mass: {value: 0.147 kg, estimate: "not in the rows read; the 30 W EC 45 flat mass 0.075 kg scaled by the rotor-inertia ratio 181/92.5"}
+    length: {value: 24.7 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 with the printed diameter"}
     diameter: 43.5 mm
   - name: maxon EC-i 40 100 W 48 V (488607)
     vendor: maxon
@@ -53,6 +57,8 @@ motors:
     max_speed: {value: 5000 rpm, derived: "no-load speed at 48 V"}
     rotor_inertia: 44 g cm^2
     mass: 390 g
+    diameter: {value: 40 mm, estimate: "not in the rows read; maxon names the motor by its outer diameter (EC-i 40)"}
+    length: {value: 77.6 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3 with the 40 mm diameter"}
   - name: Beckhoff AM8011-wByz
     vendor: Beckhoff
     source: "Beckhoff AM8000 user manual, https://manualmachine.com/beckhoff/am8000/1503520-user-manual (without brake)"
@@ -62,6 +68,8 @@ motors:
     max_speed: {value: 8000 rpm, estimate: "maximum speed not printed; the rated speed (230 V) is used"}
     rotor_inertia: 0.0294 kg cm^2
     mass: 0.62 kg
+    diameter: {value: 46.2 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 2 x diameter"}
+    length: {value: 92.4 mm, estimate: "not printed; housing rule of catalogs/README.md (length 2 x diameter)"}
   - name: Beckhoff AM8012-wCyz
     vendor: Beckhoff
     source: "Beckhoff AM8000 user manual, https://manualmachine.com/beckhoff/am8000/1503520-user-manual (without brake)"
@@ -71,6 +79,8 @@ motors:
     max_speed: {value: 8000 rpm, estimate: "maximum speed not printed; the rated speed (230 V) is used"}
     rotor_inertia: 0.0482 kg cm^2
     mass: 0.74 kg
+    diameter: {value: 49.0 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 2 x diameter"}
+    length: {value: 98.0 mm, estimate: "not printed; housing rule of catalogs/README.md (length 2 x diameter)"}
   - name: Beckhoff AM8013-wDyz
     vendor: Beckhoff
     source: "Beckhoff AM8000 user manual, https://manualmachine.com/beckhoff/am8000/1503520-user-manual (without brake)"
@@ -80,6 +90,8 @@ motors:
     max_speed: {value: 8000 rpm, estimate: "maximum speed not printed; the rated speed (230 V) is used"}
     rotor_inertia: 0.0670 kg cm^2
     mass: 0.86 kg
+    diameter: {value: 51.5 mm, estimate: "not printed; housing rule of catalogs/README.md: a solid cylinder of the catalog mass at 4000 kg/m^3, length 2 x diameter"}
+    length: {value: 103.1 mm, estimate: "not printed; housing rule of catalogs/README.md (length 2 x diameter)"}
   - name: Allied Motion MegaFlux MF0060020 48 V (frameless)
     vendor: Allied Motion
     source: "ekrimsk/MGDB Allied_Motion/allied_motion_motors.csv @ 215caccec6e05a58fdcdce14956d658853bf5128 (community transcription of datasheets) [secondary]"
@@ -88,6 +100,8 @@ motors:
     max_speed: {value: 354 rad/s, derived: "no-load speed at 48 V"}
     rotor_inertia: 4.3e-5 kg m^2
     mass: 0.27 kg
+    diameter: {value: 60 mm, estimate: "not in the source rows; the frame size in the part number MF0060... read as the stator outer diameter"}
+    length: {value: 20 mm, estimate: "not in the source rows; the stack code ...020 of the part number read as the stack length"}
     notes: "frameless kit: mass without housing or bearings; no rated speed given"
   - name: Allied Motion MegaFlux MF0076032 48 V (frameless)
     vendor: Allied Motion
@@ -97,6 +111,8 @@ motors:
     max_speed: {value: 220 rad/s, derived: "no-load speed at 48 V"}
     rotor_inertia: 1.5e-4 kg m^2
     mass: 0.65 kg
+    diameter: {value: 76 mm, estimate: "not in the source rows; the frame size in the part number MF0076... read as the stator outer diameter"}
+    length: {value: 32 mm, estimate: "not in the source rows; the stack code ...032 of the part number read as the stack length"}
     notes: "frameless kit: mass without housing or bearings; no rated speed given"
   - name: Allied Motion MegaFlux MF0095032 48 V (frameless)
     vendor: Allied Motion
@@ -106,6 +122,8 @@ motors:
     max_speed: {value: 222 rad/s, derived: "no-load speed at 48 V"}
     rotor_inertia: 3.7e-4 kg m^2
     mass: 1.03 kg
+    diameter: {value: 95 mm, estimate: "not in the source rows; the frame size in the part number MF0095... read as the stator outer diameter"}
+    length: {value: 32 mm, estimate: "not in the source rows; the stack code ...032 of the part number read as the stack length"}
     notes: "frameless kit: mass without housing or bearings; no rated speed given"
   - name: Allied Motion MegaFlux MF0127032 48 V (frameless)
     vendor: Allied Motion
@@ -115,6 +133,8 @@ motors:
     max_speed: {value: 148 rad/s, derived: "no-load speed at 48 V"}
     rotor_inertia: 9.9e-4 kg m^2
     mass: 1.72 kg
+    diameter: {value: 127 mm, estimate: "not in the source rows; the frame size in the part number MF0127... read as the stator outer diameter"}
+    length: {value: 32 mm, estimate: "not in the source rows; the stack code ...032 of the part number read as the stack length"}
     notes: "frameless kit: mass without housing or bearings; no rated speed given"
   - name: Allied Motion MegaFlux MF0150050 48 V (frameless)
     vendor: Allied Motion
@@ -124,6 +144,8 @@ motors:
     max_speed: {value: 65 rad/s, derived: "no-load speed at 48 V"}
     rotor_inertia: 2.5e-3 kg m^2
     mass: 5.62 kg
+    diameter: {value: 150 mm, estimate: "not in the source rows; the frame size in the part number MF0150... read as the stator outer diameter"}
+    length: {value: 50 mm, estimate: "not in the source rows; the stack code ...050 of the part number read as the stack length"}
     notes: "frameless kit: mass without housing or bearings; no rated speed given"
   - name: Allied Motion MegaFlux MF0210050 48 V (frameless)
     vendor: Allied Motion
@@ -133,6 +155,8 @@ motors:
     max_speed: {value: 71 rad/s, derived: "no-load speed at 48 V"}
     rotor_inertia: 9.1e-3 kg m^2
     mass: 8.3 kg
+    diameter: {value: 210 mm, estimate: "not in the source rows; the frame size in the part number MF0210... read as the stator outer diameter"}
+    length: {value: 50 mm, estimate: "not in the source rows; the stack code ...050 of the part number read as the stack length"}
     notes: "frameless kit: mass without housing or bearings; no rated speed given"
   - name: Allied Motion MegaFlux MF0255050 48 V (frameless)
     vendor: Allied Motion
@@ -142,4 +166,6 @@ motors:
     max_speed: {value: 36 rad/s, derived: "no-load speed at 48 V"}
     rotor_inertia: 1.9e-2 kg m^2
     mass: 10.47 kg
+    diameter: {value: 255 mm, estimate: "not in the source rows; the frame size in the part number MF0255... read as the stator outer diameter"}
+    length: {value: 50 mm, estimate: "not in the source rows; the stack code ...050 of the part number read as the stack length"}
     notes: "frameless kit: mass without housing or bearings; no rated speed given"

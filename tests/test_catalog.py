@@ -38,8 +38,8 @@ def test_values_are_converted_to_si(cat):
     assert "peak_torque_nm" in m.estimated and "mass_kg" not in m.estimated
     g = {g.name: g for g in cat.gears}
     tp = g["Beckhoff TP004 MF i=4"]
-    assert (tp.input_inertia_kgm2, tp.efficiency, tp.estimated) == (pytest.approx(0.25e-4),
-                                                                    pytest.approx(0.97), ())
+    assert (tp.input_inertia_kgm2, tp.efficiency) == (pytest.approx(0.25e-4), pytest.approx(0.97))
+    assert set(tp.estimated) == {"diameter_m", "length_m"}     # no housing size printed
     hd = g["Harmonic Drive CSG-20-100"]
     assert (hd.rated_torque_nm, hd.repeated_peak_torque_nm, hd.ratio) == (52, 107, 100)
     assert "efficiency" in hd.estimated                       # no efficiency in the source
@@ -143,3 +143,49 @@ def test_bad_files(tmp_path):
                      "  - {name: A, density: 2700 kg/m^3, yield_strength: 276 MPa, source: s}\n")
     with pytest.raises(CatalogError, match="wall_thicknesses"):
         load_tubes(tubes)
+
+
+def test_every_shipped_drive_part_has_a_housing_size_and_the_estimates_follow_the_rule(cat):
+    """Each entry names diameter and length; an estimated length or diameter is the documented
+    housing rule of its mass (to the 0.1 mm the files are rounded to)."""
+    import math
+
+    from synth_cli.catalog.housing import HOUSING_DENSITY_KG_M3, housing_size
+    parts = [("motor", m) for m in cat.motors] + [(g.type.value, g) for g in cat.gears] + \
+        [("linear drive", d) for d in cat.linear_drives]
+    for kind, p in parts:
+        assert p.diameter_m is not None and p.length_m is not None, p.name
+        assert 0.01 < p.diameter_m < 0.3 and 0.01 < p.length_m < 0.4, p.name
+        if "MegaFlux" in p.name or "EC-i" in p.name:
+            continue                      # sizes from the part number, length by the rule
+        d_rule, l_rule = housing_size(p.mass_kg, kind,
+                                      p.diameter_m if "diameter_m" not in p.estimated else None,
+                                      p.length_m if "length_m" not in p.estimated else None)
+        assert p.diameter_m == pytest.approx(d_rule, abs=6e-5), p.name
+        assert p.length_m == pytest.approx(l_rule, abs=6e-5), p.name
+        if kind != "linear drive" and not set(p.estimated) >= {"diameter_m"}:
+            continue
+        vol = math.pi * p.diameter_m**2 / 4 * p.length_m
+        assert p.mass_kg / vol == pytest.approx(HOUSING_DENSITY_KG_M3, rel=0.01), p.name
+    ec45 = next(m for m in cat.motors if m.name.startswith("maxon EC 45 flat 30 W"))
+    assert ec45.diameter_m == pytest.approx(0.0429) and "diameter_m" not in ec45.estimated
+    assert "length_m" in ec45.estimated
+
+
+def test_housing_size_is_filled_by_the_rule_when_a_file_leaves_it_out(tmp_path):
+    from synth_cli.catalog.housing import housing_of
+    (m,) = load_motors(_motor_file(tmp_path))
+    assert m.diameter_m is None and m.estimated == ()
+    d, length = housing_of(m)
+    assert length == pytest.approx(2 * d)
+    assert 4000 * 3.141592653589793 * d**2 / 4 * length == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("value,problem", [("40 kg", "not a length unit"), ("-4 mm", "positive"),
+                                           ("40", "no unit")])
+def test_bad_housing_size_names_file_entry_and_field(tmp_path, value, problem):
+    path = _motor_file(tmp_path, length=value)
+    with pytest.raises(CatalogError) as err:
+        load_motors(path)
+    msg = str(err.value)
+    assert str(path) in msg and "'M1'" in msg and "length" in msg and problem in msg

@@ -40,6 +40,8 @@ GEAR_FIELDS = {
     "input_inertia": ("input_inertia_kgm2", "inertia", True),
     "efficiency": ("efficiency", "efficiency", True),
     "mass": ("mass_kg", "mass", True),
+    "diameter": ("diameter_m", "length", False),
+    "length": ("length_m", "length", False),
 }
 LINEAR_FIELDS = {
     "lead": ("lead_m", "length", True),
@@ -49,6 +51,8 @@ LINEAR_FIELDS = {
     "efficiency": ("efficiency", "efficiency", True),
     "mass": ("mass_kg", "mass", True),
     "inertia": ("inertia_kgm2", "inertia", True),
+    "diameter": ("diameter_m", "length", False),
+    "length": ("length_m", "length", False),
 }
 MATERIAL_FIELDS = {
     "density": ("density_kg_m3", "density", True),

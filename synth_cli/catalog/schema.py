@@ -49,6 +49,8 @@ class Gear:
     efficiency: float
     mass_kg: float
     source: str
+    diameter_m: float | None = None      # housing (outer) diameter and length
+    length_m: float | None = None
     estimated: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
 
@@ -67,6 +69,8 @@ class LinearDrive:
     mass_kg: float
     inertia_kgm2: float
     source: str
+    diameter_m: float | None = None      # body: diameter of the equivalent cylinder, length
+    length_m: float | None = None        # along the joint axis
     estimated: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
 

@@ -138,6 +138,11 @@ def plot_results(results, out_dir, names=None) -> list[Path]:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = [plot_ranking(reader, out)]
+    from .plots_pareto import plot_pareto
+
+    front = plot_pareto(reader, out)         # multi-objective runs only
+    if front is not None:
+        paths.append(front)
     if names is None:
         names = [n for n, s, _ in reader.ranking if s == Status.OK.value][:1]
     for name in names:

@@ -86,11 +86,19 @@ def drive_table(joints: list[dict]) -> str:
 @results_argument
 @fmt_option
 @click.option("--structure", "name", default=None, help="Show this structure in detail.")
-def show(results, fmt, name):
+@click.option("--pareto", is_flag=True,
+              help="The Pareto front of a multi-objective run: of --structure, or across all "
+                   "structures.")
+def show(results, fmt, name, pareto):
     """Show the ranking of RESULTS, or one structure in detail."""
     from ..results import ResultsReader
 
     reader = ResultsReader(results)
+    if pareto:
+        from .show_pareto import show_pareto
+
+        click.echo(show_pareto(reader, name, fmt))
+        return
     if name is None:
         rows = []
         for n, status, objective in reader.ranking:

@@ -117,6 +117,19 @@ def _score(design) -> float:
     return best.mass_kg if design.objectives[0].value == "mass" else float(best.energy_j)
 
 
+def _front(problem, result):
+    """The Pareto front of a multi-objective selection, its objectives re-evaluated in float64
+    by the problem's own evaluator (None for one objective)."""
+    from ..results.pareto import front_of
+
+    if len(result.objectives) < 2 or not result.pareto:
+        return None
+    X = np.array([d.genome for d in result.pareto], dtype=np.int64)
+    values = problem.evaluate(X).objectives(result.objectives)
+    return front_of([o.value for o in result.objectives], values, result.pareto,
+                    problem.space.n)
+
+
 def _note_stage(path: Path, stage: str) -> None:
     """The current stage of a running structure, for the progress display (best effort)."""
     try:
@@ -243,4 +256,5 @@ def _result(structure, best: _Best, timings, rounds) -> StructureResult:
         base=np.asarray(cand.base_transform), ee=cand.chain.ee.matrix(dict(cand.chain.nominal)),
         q=cand.q, qd=cand.qd, qdd=cand.qdd, delta=delta, rotor_inertia_kgm2=rotor,
         motor=design.motors, gear=design.transmissions, tau=tau,
-        margins=_margins(design, len(structure.joints)), limits=limits)
+        margins=_margins(design, len(structure.joints)), limits=limits,
+        pareto=_front(best.problem, best.design))

@@ -11,6 +11,7 @@ import json
 import h5py
 import numpy as np
 
+from .pareto import front_digest, read_front, write_front
 from .record import Status, StructureResult
 
 FORMAT = "synth-results"
@@ -21,6 +22,7 @@ RANKING = "ranking"
 TRAJECTORY = "trajectory"
 TASK = "task"
 GRAVITY = "gravity"
+PARETO = "pareto"          # structures/<name>/pareto/ and the global front at the root
 
 STR = h5py.string_dtype()
 
@@ -59,6 +61,10 @@ def checksum(result: StructureResult) -> str:
         for key in sorted(table):
             h.update(f"{prefix}/{key}".encode())
             h.update(np.ascontiguousarray(table[key], dtype=np.float64).tobytes())
+    if result.pareto is not None:  # only multi-objective runs: other checksums unchanged
+        for part in front_digest(result.pareto):
+            h.update(PARETO.encode())
+            h.update(part)
     return h.hexdigest()
 
 
@@ -87,6 +93,8 @@ def write_structure(group: h5py.Group, r: StructureResult) -> None:
         _dataset(group, f"margins/{key}", np.asarray(value, dtype=np.float64))
     for key, value in r.limits.items():
         _dataset(group, f"design/limits/{key}", np.asarray(value, dtype=np.float64))
+    if r.pareto is not None:
+        write_front(group.create_group(PARETO), r.pareto)
     group.attrs["sha256"] = checksum(r)
 
 
@@ -112,6 +120,8 @@ def read_structure(group: h5py.Group, name: str) -> StructureResult:
         r.margins = {k: group["margins"][k][()] for k in group["margins"]}
     if "design/limits" in group:
         r.limits = {k: group["design/limits"][k][()] for k in group["design/limits"]}
+    if PARETO in group:
+        r.pareto = read_front(group[PARETO])
     if a.get("sha256") != checksum(r):
         raise ValueError(f"structure {name}: stored checksum does not match its data")
     return r

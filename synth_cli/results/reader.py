@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import CacheError, ConfigError
 from . import layout as L
+from .pareto import GlobalFront, read_global
 from .record import StructureResult
 
 
@@ -40,6 +41,11 @@ class ResultsReader:
     @property
     def names(self) -> list[str]:
         return [n for n, _, _ in self.ranking]
+
+    def global_front(self) -> GlobalFront | None:
+        """The non-dominated designs across structures (None for a single-objective run)."""
+        with h5py.File(self.path, "r") as f:
+            return read_global(f[L.PARETO]) if L.PARETO in f else None
 
     def structure(self, name: str) -> StructureResult:
         with h5py.File(self.path, "r") as f:

@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .pareto import ParetoFront
+
 
 class Status(enum.Enum):
     OK = "ok"
@@ -26,7 +28,8 @@ class StructureResult:
     to the joint); motor, gear: component names per joint; tau: N_T x n joint torques of the
     final design; margins: constraint name -> per-joint margin (1 - used/limit, >= 0 feasible);
     limits: per-joint limits of the selected drives seen at the joint (for plots), e.g.
-    peak_torque (N m or N), rated_torque, max_speed (rad/s or m/s).
+    peak_torque (N m or N), rated_torque, max_speed (rad/s or m/s); pareto: the front of a
+    multi-objective selection (None for one objective).
     """
 
     name: str
@@ -52,6 +55,7 @@ class StructureResult:
     limits: dict[str, np.ndarray] = field(default_factory=dict)
     objectives: dict[str, float] = field(default_factory=dict)
     attempts: int = 1
+    pareto: ParetoFront | None = None
 
     @property
     def sort_key(self):

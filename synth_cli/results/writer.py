@@ -23,6 +23,7 @@ import numpy as np
 from .. import __version__
 from ..errors import CacheError, ConfigError
 from . import layout as L
+from .pareto import global_front, write_global
 from .record import StructureResult
 
 log = logging.getLogger(__name__)
@@ -175,6 +176,9 @@ class ResultsWriter:
                                                         dtype=object), dtype=L.STR)
             rank.create_dataset("objective", data=np.array([r.objective for r in ranked],
                                                            dtype=np.float64))
+            front = global_front({r.name: r.pareto for r in ranked})
+            if front is not None:  # recomputed from every structure (resumed ones too)
+                write_global(f.create_group(L.PARETO), front)
 
     def finalize(self) -> None:
         """Write the complete file and remove the shards."""

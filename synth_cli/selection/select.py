@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..chain import JointType
+from ..pareto import nondominated
 from .evaluate import Evaluation, PopulationEvaluator
 from .exhaustive import exhaustive_search
 from .ga import run_ga
@@ -99,14 +100,6 @@ def _payload(payload) -> Payload:
     return Payload(float(payload))
 
 
-def _nondominated(F: np.ndarray) -> np.ndarray:
-    keep = np.ones(len(F), dtype=bool)
-    for i in range(len(F)):
-        dominated = np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1)
-        keep[i] = not dominated.any()
-    return keep
-
-
 def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
                       settings: SelectionSettings | None = None, *, callback=None,
                       extra_delta=None) -> DesignResult:
@@ -141,7 +134,7 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
     ok = e.feasible
     if ok.any():
         idx = np.flatnonzero(ok)
-        front = idx[_nondominated(F[idx])]
+        front = idx[nondominated(F[idx])]
         front = front[np.argsort(F[front, 0])]
         pareto = tuple(designs[i] for i in front)
         best = pareto[0]

@@ -1,0 +1,215 @@
+"""The bodies of a serial robot, defined once from its chain, and their clearances.
+
+Bodies (every one a capsule for the distance computations; see `distance`):
+- link i (i = 0..n): from the origin O_i of frame i to O_{i+1} (to the tool point, the
+  end-effector origin, for i = n): the segment loop 3's tube of link i uses. Link 0 is the
+  base's offset O_0..O_1. A link whose segment is structurally zero (joint i+1 revolute with
+  b = a = d = 0; the tool point at O_n) has no body.
+- tool: a capsule on link n from O_n to the tool point with its own radius (optional).
+- payload: a sphere at the payload's centre of mass (optional).
+- drive j (j = 1..n): the housing cylinder of radius R and length L centred at O_j along the
+  joint axis z_j; for distances it is the capsule with the same axis segment of length L and
+  radius R, which contains the cylinder (conservative by at most R at the two ends).
+
+Pairs checked for self-collision (the one place this rule lives): a body belongs to one link
+(a drive to both links its joint connects: j-1 and j). Two links are neighbours when no link
+body lies between them on the chain (so a zero-length link does not separate its
+neighbours: the bodies around it meet at one point by construction). A pair is checked
+unless the two bodies share a link or any of their links are neighbours; the base's bodies
+(link 0) are checked like the others.
+
+Environment: obstacles are checked against every body; the floor and the installation space
+against every moving body (those not on link 0).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..chain import Chain, JointType
+from . import distance
+from .shapes import BodySettings, Environment, ShapeKind
+
+
+class BodyKind(enum.Enum):
+    LINK = "link"
+    TOOL = "tool"
+    PAYLOAD = "payload"
+    DRIVE = "drive"
+
+
+@dataclass(frozen=True)
+class Body:
+    """A capsule: endpoint k is `frame_k` (0..n; n + 1 = end-effector frame) applied to
+    `point_k` (in that frame). links: the chain links it belongs to."""
+
+    name: str
+    kind: BodyKind
+    links: tuple[int, ...]
+    radius_m: float
+    frame_a: int
+    point_a: tuple[float, float, float]
+    frame_b: int
+    point_b: tuple[float, float, float]
+    length_m: float = 0.0  # drive housing length (the cylinder); 0 for the others
+
+
+def _zero_offset(chain: Chain, i: int) -> bool:
+    """True when link i's segment O_i..O_{i+1} is zero for every rho and q."""
+    if i == chain.n:
+        return all(isinstance(v, float) and v == 0.0
+                   for v in (chain.ee.x, chain.ee.y, chain.ee.z))
+    joint = chain.joints[i]
+    return joint.type is JointType.R and all(
+        isinstance(v, float) and v == 0.0 for v in (joint.b, joint.a, joint.d))
+
+
+class RobotBodies:
+    """The bodies of one chain and the pairs checked for self-collision."""
+
+    def __init__(self, chain: Chain, settings: BodySettings,
+                 payload_com_m=(0.0, 0.0, 0.0)):
+        self.chain, self.settings, n = chain, settings, chain.n
+        origin = (0.0, 0.0, 0.0)
+        bodies = []
+        for i in range(n + 1):
+            if not _zero_offset(chain, i) and settings.link_radius_m > 0:
+                bodies.append(Body(f"link{i}", BodyKind.LINK, (i,), settings.link_radius_m,
+                                   i, origin, i + 1, origin))
+        if settings.tool_radius_m > 0 and not _zero_offset(chain, n):
+            bodies.append(Body("tool", BodyKind.TOOL, (n,), settings.tool_radius_m,
+                               n, origin, n + 1, origin))
+        if settings.payload_radius_m > 0:
+            com = tuple(float(c) for c in payload_com_m)
+            bodies.append(Body("payload", BodyKind.PAYLOAD, (n,), settings.payload_radius_m,
+                               n + 1, com, n + 1, com))
+        if settings.drive_radius_m > 0:
+            half = settings.drive_length_m / 2
+            for j in range(1, n + 1):
+                bodies.append(Body(f"drive{j}", BodyKind.DRIVE, (j - 1, j),
+                                   settings.drive_radius_m, j, (0.0, 0.0, -half), j,
+                                   (0.0, 0.0, half), settings.drive_length_m))
+        self.bodies: tuple[Body, ...] = tuple(bodies)
+        self.radii = np.array([b.radius_m for b in bodies])
+
+    @property
+    def names(self) -> list[str]:
+        return [b.name for b in self.bodies]
+
+    def _neighbours(self, l1: int, l2: int) -> bool:
+        lo, hi = min(l1, l2), max(l1, l2)
+        link_bodies = {b.links[0] for b in self.bodies if b.kind is BodyKind.LINK}
+        return not any(lo < m < hi for m in link_bodies)
+
+    @cached_property
+    def self_pairs(self) -> tuple[tuple[int, int], ...]:
+        """Index pairs (i < k) of `bodies` checked for self-collision."""
+        if not self.settings.self_collision:
+            return ()
+        pairs = []
+        for i, a in enumerate(self.bodies):
+            for k in range(i + 1, len(self.bodies)):
+                b = self.bodies[k]
+                if any(la == lb or self._neighbours(la, lb) for la in a.links
+                       for lb in b.links):
+                    continue
+                pairs.append((i, k))
+        return tuple(pairs)
+
+    @cached_property
+    def moving(self) -> np.ndarray:
+        """Indices of the bodies checked against the floor and the installation space."""
+        return np.array([i for i, b in enumerate(self.bodies) if 0 not in b.links], dtype=int)
+
+    # -- geometry ------------------------------------------------------------------------
+    def endpoints(self, frames: np.ndarray, t_ee: np.ndarray):
+        """World endpoints a, b (S, nb, 3) from the world frames (S, n + 1, 4, 4) and the
+        end-effector frames (S, 4, 4)."""
+        allf = np.concatenate([np.asarray(frames, float),
+                               np.asarray(t_ee, float)[:, None]], axis=1)
+        def place(fi, pts):
+            f = allf[:, fi]  # (S, nb, 4, 4)
+            return np.einsum("sbij,bj->sbi", f[..., :3, :3], pts) + f[..., :3, 3]
+        fa = [b.frame_a for b in self.bodies]
+        fb = [b.frame_b for b in self.bodies]
+        pa = np.array([b.point_a for b in self.bodies]).reshape(-1, 3)
+        pb = np.array([b.point_b for b in self.bodies]).reshape(-1, 3)
+        return place(fa, pa), place(fb, pb)
+
+    def clearances(self, a: np.ndarray, b: np.ndarray, env: Environment | None,
+                   radii: np.ndarray | None = None) -> "Clearances":
+        """Clearance (surface distance; negative: penetration) of every checked pair at
+        every sample: the self-collision pairs, every body against every obstacle, every
+        moving body against the floor and the boundary of the installation space."""
+        r = self.radii if radii is None else np.asarray(radii, float)
+        labels, values = [], []
+        for i, k in self.self_pairs:
+            labels.append((self.bodies[i].name, self.bodies[k].name))
+            values.append(distance.segment_segment(a[:, i], b[:, i], a[:, k], b[:, k])
+                          - r[i] - r[k])
+        if env is not None:
+            for ob in env.obstacles:
+                for i, body in enumerate(self.bodies):
+                    labels.append((body.name, f"obstacle {ob.name}"))
+                    values.append(_obstacle(ob, a[:, i], b[:, i]) - r[i])
+            for i in self.moving:
+                name = self.bodies[i].name
+                if env.floor_z_m is not None:
+                    labels.append((name, "floor"))
+                    values.append(distance.segment_floor(a[:, i], b[:, i], env.floor_z_m)
+                                  - r[i])
+                if env.space is not None:
+                    labels.append((name, "installation space"))
+                    values.append(np.minimum(env.space.clearance(a[:, i]),
+                                             env.space.clearance(b[:, i])) - r[i])
+        s = a.shape[0]
+        return Clearances(tuple(labels), np.array(values).T.reshape(s, len(values)))
+
+
+def _obstacle(ob, a, b) -> np.ndarray:
+    if ob.kind is ShapeKind.SPHERE:
+        return distance.point_segment(ob.centre, a, b) - ob.size_m[0]
+    if ob.kind is ShapeKind.BOX:
+        return distance.segment_box(a, b, ob.rotation, ob.centre, np.asarray(ob.size_m) / 2)
+    return distance.segment_cylinder(a, b, ob.rotation, ob.centre, ob.size_m[0],
+                                     ob.size_m[1] / 2)
+
+
+@dataclass(frozen=True, eq=False)
+class Clearances:
+    """labels[k] = (body, other) of column k; values (S, K) in metres."""
+
+    labels: tuple[tuple[str, str], ...]
+    values: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.labels)
+
+    def minimum(self) -> np.ndarray:
+        """Per pair: the smallest clearance over the samples (K,)."""
+        return self.values.min(axis=0) if len(self) else np.zeros(0)
+
+    def worst(self) -> tuple[tuple[str, str], int, float] | None:
+        """(pair, sample, clearance) of the smallest clearance, None without pairs."""
+        if not len(self):
+            return None
+        s, k = np.unravel_index(np.argmin(self.values), self.values.shape)
+        return self.labels[k], int(s), float(self.values[s, k])
+
+
+def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
+    """World frames (S, n + 1, 4, 4) and end-effector frames (S, 4, 4) at joint positions
+    q (S, n) from a `ChainModel`."""
+    q = np.atleast_2d(np.asarray(q, float))
+    s, n = q.shape
+    fr, ee = model.fk.map(s)(q.T, np.asarray(rho, float))
+    fr = np.asarray(fr).reshape(4, s, n + 1, 4).transpose(1, 2, 0, 3)
+    ee = np.asarray(ee).reshape(4, s, 4).transpose(1, 0, 2)
+    return fr, ee
+
+
+__all__ = ["Body", "BodyKind", "Clearances", "RobotBodies", "frames_at"]

@@ -149,6 +149,7 @@ def test_inside_installation_space():
         mine = distance.inside_box(a, b, rot_rpy(0, 0, box.yaw_rad),
                                    np.asarray(box.position_m), np.asarray(box.size_m) / 2) - r
         ref = _inside_box_coal(a, b, r, box)
+        assert min(box.clearance(a), box.clearance(b)) - r == pytest.approx(mine, abs=1e-12)
         if ref > 1e-6:
             assert mine == pytest.approx(ref, abs=TOL)
         else:
@@ -164,6 +165,7 @@ def test_inside_installation_space():
         wall = 0.9 - np.hypot(pts[:, 0] - 0.1, pts[:, 1] + 0.2).max() - r
         ref = min(top, bottom, wall)
         mine = distance.inside_vertical_cylinder(a, b, (0.1, -0.2), 0.9, -0.2, 1.1) - r
+        assert min(cyl.clearance(a), cyl.clearance(b)) - r == pytest.approx(mine, abs=1e-12)
         if ref > 1e-6:
             assert mine == pytest.approx(ref, abs=1e-6)
         else:

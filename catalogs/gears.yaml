@@ -8,6 +8,11 @@
 # given there. Beckhoff planetary values are from the vendor's infosys pages; T2B (maximum
 # acceleration torque, max 1000 cycles/h) is used as the repeated peak torque and T2Em.stop as
 # the momentary peak torque; J1 is for the 14 mm clamping hub.
+# Stiffness (optional keys, used by the accuracy model, docs/drivetrain.md): strain-wave gears
+# give the three-segment torque-twist curve torsion_t1 <= torsion_t2, torsion_k1/k2/k3 (the
+# size's values for the entry's ratio: 50, or >= 80) and tilting_stiffness (output bearing);
+# planetary gears give torsional_rigidity (Ct21) and backlash (jt, standard). Sources per value
+# (../shared/reference/stiffness.md).
 gears:
   - name: Harmonic Drive size 11 i=50 (HFUS / CSF-11-50)
     type: strain-wave
@@ -16,6 +21,11 @@ gears:
     repeated_peak_torque: 8.3 N m
     momentary_peak_torque: 17 N m
     max_input_speed: 8500 rpm
+    torsion_t1: {value: 0.8 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 2 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 2200 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k2: {value: 3000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k3: {value: 3200 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
     input_inertia: 0.08e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.53 kg
@@ -30,6 +40,12 @@ gears:
     repeated_peak_torque: 23 N m
     momentary_peak_torque: 46 N m
     max_input_speed: 8500 rpm
+    torsion_t1: {value: 2 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 6.9 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 3400 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k2: {value: 4700 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k3: {value: 5700 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 13 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.033e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.52 kg
@@ -43,6 +59,12 @@ gears:
     repeated_peak_torque: 30 N m
     momentary_peak_torque: 58 N m
     max_input_speed: 8500 rpm
+    torsion_t1: {value: 2 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 6.9 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 4700 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 6100 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 7100 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 13 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.033e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.52 kg
@@ -57,6 +79,12 @@ gears:
     repeated_peak_torque: 36 N m
     momentary_peak_torque: 58 N m
     max_input_speed: 8500 rpm
+    torsion_t1: {value: 2 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 6.9 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 4700 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 6100 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 7100 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 13 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.033e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.52 kg
@@ -71,6 +99,12 @@ gears:
     repeated_peak_torque: 73 N m
     momentary_peak_torque: 127 N m
     max_input_speed: 6500 rpm
+    torsion_t1: {value: 7 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 25 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 13000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k2: {value: 18000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k3: {value: 23000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 37 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
@@ -85,6 +119,12 @@ gears:
     repeated_peak_torque: 96 N m
     momentary_peak_torque: 165 N m
     max_input_speed: 6500 rpm
+    torsion_t1: {value: 7 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 25 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 16000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 25000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 29000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 37 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
@@ -99,6 +139,12 @@ gears:
     repeated_peak_torque: 107 N m
     momentary_peak_torque: 191 N m
     max_input_speed: 6500 rpm
+    torsion_t1: {value: 7 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 25 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 16000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 25000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 29000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 37 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
@@ -113,6 +159,12 @@ gears:
     repeated_peak_torque: 113 N m
     momentary_peak_torque: 191 N m
     max_input_speed: 6500 rpm
+    torsion_t1: {value: 7 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 25 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 16000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 25000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 29000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 37 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
@@ -127,6 +179,12 @@ gears:
     repeated_peak_torque: 120 N m
     momentary_peak_torque: 191 N m
     max_input_speed: 6500 rpm
+    torsion_t1: {value: 7 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 25 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 16000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 25000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 29000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 37 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 0.98 kg
@@ -141,6 +199,12 @@ gears:
     repeated_peak_torque: 44 N m
     momentary_peak_torque: 91 N m
     max_input_speed: 7300 rpm
+    torsion_t1: {value: 3.9 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 12 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 8100 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k2: {value: 11000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k3: {value: 13000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 45 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
@@ -155,6 +219,12 @@ gears:
     repeated_peak_torque: 56 N m
     momentary_peak_torque: 113 N m
     max_input_speed: 7300 rpm
+    torsion_t1: {value: 3.9 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 12 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 10000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 14000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 16000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 45 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
@@ -169,6 +239,12 @@ gears:
     repeated_peak_torque: 70 N m
     momentary_peak_torque: 143 N m
     max_input_speed: 7300 rpm
+    torsion_t1: {value: 3.9 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 12 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 10000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 14000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 16000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 45 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
@@ -183,6 +259,12 @@ gears:
     repeated_peak_torque: 70 N m
     momentary_peak_torque: 112 N m
     max_input_speed: 7300 rpm
+    torsion_t1: {value: 3.9 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 12 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 10000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 14000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 16000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 45 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 0.193e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 1.0 kg
@@ -197,6 +279,12 @@ gears:
     repeated_peak_torque: 127 N m
     momentary_peak_torque: 242 N m
     max_input_speed: 5600 rpm
+    torsion_t1: {value: 14 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 48 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 25000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k2: {value: 34000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k3: {value: 44000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 114 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
@@ -211,6 +299,12 @@ gears:
     repeated_peak_torque: 178 N m
     momentary_peak_torque: 332 N m
     max_input_speed: 5600 rpm
+    torsion_t1: {value: 14 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 48 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 31000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 50000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 57000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 114 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
@@ -225,6 +319,12 @@ gears:
     repeated_peak_torque: 204 N m
     momentary_peak_torque: 369 N m
     max_input_speed: 5600 rpm
+    torsion_t1: {value: 14 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 48 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 31000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 50000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 57000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 114 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
@@ -239,6 +339,12 @@ gears:
     repeated_peak_torque: 217 N m
     momentary_peak_torque: 395 N m
     max_input_speed: 5600 rpm
+    torsion_t1: {value: 14 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 48 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 31000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 50000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 57000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 114 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
@@ -253,6 +359,12 @@ gears:
     repeated_peak_torque: 229 N m
     momentary_peak_torque: 408 N m
     max_input_speed: 5600 rpm
+    torsion_t1: {value: 14 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 48 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 31000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 50000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 57000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 114 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 1.07e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 2.1 kg
@@ -267,6 +379,12 @@ gears:
     repeated_peak_torque: 281 N m
     momentary_peak_torque: 497 N m
     max_input_speed: 4800 rpm
+    torsion_t1: {value: 29 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 108 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 54000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k2: {value: 78000 Nm/rad, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k3: {value: 98000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 290 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
@@ -281,6 +399,12 @@ gears:
     repeated_peak_torque: 395 N m
     momentary_peak_torque: 738 N m
     max_input_speed: 4800 rpm
+    torsion_t1: {value: 29 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 108 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 67000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 110000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 120000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 290 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
@@ -295,6 +419,12 @@ gears:
     repeated_peak_torque: 433 N m
     momentary_peak_torque: 841 N m
     max_input_speed: 4800 rpm
+    torsion_t1: {value: 29 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 108 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 67000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 110000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 120000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 290 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
@@ -309,6 +439,12 @@ gears:
     repeated_peak_torque: 459 N m
     momentary_peak_torque: 892 N m
     max_input_speed: 4800 rpm
+    torsion_t1: {value: 29 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 108 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 67000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 110000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 120000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 290 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
@@ -323,6 +459,12 @@ gears:
     repeated_peak_torque: 484 N m
     momentary_peak_torque: 892 N m
     max_input_speed: 4800 rpm
+    torsion_t1: {value: 29 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_t2: {value: 108 N m, source: "HD LLC CSF/CSG catalogue Tables 41/42 [vendor]"}
+    torsion_k1: {value: 67000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k2: {value: 110000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    torsion_k3: {value: 120000 Nm/rad, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, shg/csg_torsional_data [secondary]"}
+    tilting_stiffness: {value: 290 Nm/arcmin, source: "AimanHaidar/harmonic-drive-selector data/reducers_tables.py @ e1df012a, [secondary] (output-bearing tilting stiffness K_B)"}
     input_inertia: 2.85e-4 kg m^2
     efficiency: {value: 0.75, estimate: "no strain-wave efficiency in the source; a typical mid-load value assumed (it varies with load, speed and temperature)"}
     mass: 4.5 kg
@@ -337,6 +479,8 @@ gears:
     repeated_peak_torque: 66 N m
     momentary_peak_torque: 100 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 12 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 4 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (jt, standard backlash, maximum)"}
     input_inertia: 0.25 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
@@ -350,6 +494,8 @@ gears:
     repeated_peak_torque: 66 N m
     momentary_peak_torque: 100 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 12 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 4 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (jt, standard backlash, maximum)"}
     input_inertia: 0.21 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
@@ -363,6 +509,8 @@ gears:
     repeated_peak_torque: 66 N m
     momentary_peak_torque: 100 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 11 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 4 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (jt, standard backlash, maximum)"}
     input_inertia: 0.18 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
@@ -376,6 +524,8 @@ gears:
     repeated_peak_torque: 42 N m
     momentary_peak_torque: 100 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 8 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 4 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (jt, standard backlash, maximum)"}
     input_inertia: 0.18 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
@@ -389,6 +539,8 @@ gears:
     repeated_peak_torque: 42 N m
     momentary_peak_torque: 100 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 8 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 4 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995082251.html (jt, standard backlash, maximum)"}
     input_inertia: 0.17 kg cm^2
     efficiency: 97 %
     mass: 1.4 kg
@@ -402,6 +554,8 @@ gears:
     repeated_peak_torque: 172 N m
     momentary_peak_torque: 250 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 32 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 3 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (jt, standard backlash, maximum)"}
     input_inertia: 0.78 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
@@ -415,6 +569,8 @@ gears:
     repeated_peak_torque: 172 N m
     momentary_peak_torque: 250 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 33 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 3 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (jt, standard backlash, maximum)"}
     input_inertia: 0.62 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
@@ -428,6 +584,8 @@ gears:
     repeated_peak_torque: 172 N m
     momentary_peak_torque: 251 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 30 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 3 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (jt, standard backlash, maximum)"}
     input_inertia: 0.48 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
@@ -441,6 +599,8 @@ gears:
     repeated_peak_torque: 126 N m
     momentary_peak_torque: 251 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 23 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 3 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (jt, standard backlash, maximum)"}
     input_inertia: 0.48 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
@@ -454,6 +614,8 @@ gears:
     repeated_peak_torque: 126 N m
     momentary_peak_torque: 251 N m
     max_input_speed: 7500 rpm
+    torsional_rigidity: {value: 23 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 3 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag2400_ba/8995369483.html (jt, standard backlash, maximum)"}
     input_inertia: 0.4 kg cm^2
     efficiency: 97 %
     mass: 3.8 kg
@@ -467,6 +629,8 @@ gears:
     repeated_peak_torque: 32 N m
     momentary_peak_torque: 80 N m
     max_input_speed: 8000 rpm
+    torsional_rigidity: {value: 3.3 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 8 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (jt, standard backlash, maximum)"}
     input_inertia: 0.34 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
@@ -480,6 +644,8 @@ gears:
     repeated_peak_torque: 35 N m
     momentary_peak_torque: 80 N m
     max_input_speed: 8000 rpm
+    torsional_rigidity: {value: 3.3 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 8 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (jt, standard backlash, maximum)"}
     input_inertia: 0.28 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
@@ -493,6 +659,8 @@ gears:
     repeated_peak_torque: 40 N m
     momentary_peak_torque: 80 N m
     max_input_speed: 8000 rpm
+    torsional_rigidity: {value: 3.3 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 8 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (jt, standard backlash, maximum)"}
     input_inertia: 0.26 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
@@ -506,6 +674,8 @@ gears:
     repeated_peak_torque: 40 N m
     momentary_peak_torque: 80 N m
     max_input_speed: 8000 rpm
+    torsional_rigidity: {value: 3.3 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 8 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (jt, standard backlash, maximum)"}
     input_inertia: 0.24 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
@@ -519,6 +689,8 @@ gears:
     repeated_peak_torque: 35 N m
     momentary_peak_torque: 80 N m
     max_input_speed: 8000 rpm
+    torsional_rigidity: {value: 2.8 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 8 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (jt, standard backlash, maximum)"}
     input_inertia: 0.23 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg
@@ -532,6 +704,8 @@ gears:
     repeated_peak_torque: 35 N m
     momentary_peak_torque: 80 N m
     max_input_speed: 8000 rpm
+    torsional_rigidity: {value: 2.8 Nm/arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (Ct21, maximum torsional rigidity)"}
+    backlash: {value: 8 arcmin, source: "Beckhoff https://infosys.beckhoff.com/content/1033/ag3300_ba/8881782411.html (jt, standard backlash, maximum)"}
     input_inertia: 0.23 kg cm^2
     efficiency: 97 %
     mass: 1.8 kg

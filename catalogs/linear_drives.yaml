@@ -12,10 +12,13 @@
 # ArtemFilin1990/Mar, path 12_Прочее_сопутствующее/Прочее/www.hiwin.de.md @ 7b871a58 (section 3.3);
 # THK = THK General Catalog "Linear motion systems", markdown copy in ArtemFilin1990/Mar
 # @ 7b871a58 (pages A-417..A-423, B-292). Both are third-party text copies of vendor catalogues.
+# Axial stiffness (optional key, accuracy model): not printed for these axes, every value is an
+# estimate (rule in the field).
 linear_drives:
   - name: HIWIN KK6005P rail 150
     type: ball-screw
     lead: 5 mm
+    axial_stiffness: {value: 50 N/um, estimate: "not printed; screw shaft E A / L (E 206 GPa, root diameter 0.8 x 12 mm, full 150 mm length) in series with an equal nut and bearing stiffness"}
     rated_force: {value: 3744 N, estimate: "screw dynamic load rating used as rated force"}
     peak_force: {value: 6243 N, estimate: "screw static load rating used as peak force"}
     max_speed: 550 mm/s
@@ -28,6 +31,7 @@ linear_drives:
   - name: HIWIN KK6010P rail 150
     type: ball-screw
     lead: 10 mm
+    axial_stiffness: {value: 50 N/um, estimate: "not printed; screw shaft E A / L (E 206 GPa, root diameter 0.8 x 12 mm, full 150 mm length) in series with an equal nut and bearing stiffness"}
     rated_force: {value: 2410 N, estimate: "screw dynamic load rating used as rated force"}
     peak_force: {value: 3743 N, estimate: "screw static load rating used as peak force"}
     max_speed: 1100 mm/s
@@ -40,6 +44,7 @@ linear_drives:
   - name: HIWIN KK8610P rail 340
     type: ball-screw
     lead: 10 mm
+    axial_stiffness: {value: 34 N/um, estimate: "not printed; screw shaft E A / L (E 206 GPa, root diameter 0.8 x 15 mm, full 340 mm length) in series with an equal nut and bearing stiffness"}
     rated_force: {value: 7144 N, estimate: "screw dynamic load rating used as rated force"}
     peak_force: {value: 12642 N, estimate: "screw static load rating used as peak force"}
     max_speed: 740 mm/s
@@ -52,6 +57,7 @@ linear_drives:
   - name: HIWIN KK8620P rail 340
     type: ball-screw
     lead: 20 mm
+    axial_stiffness: {value: 34 N/um, estimate: "not printed; screw shaft E A / L (E 206 GPa, root diameter 0.8 x 15 mm, full 340 mm length) in series with an equal nut and bearing stiffness"}
     rated_force: {value: 4645 N, estimate: "screw dynamic load rating used as rated force"}
     peak_force: {value: 7655 N, estimate: "screw static load rating used as peak force"}
     max_speed: 1480 mm/s
@@ -64,6 +70,7 @@ linear_drives:
   - name: THK SKR3306A rail 150
     type: ball-screw
     lead: 6 mm
+    axial_stiffness: {value: 58 N/um, estimate: "not printed; screw shaft E A / L (E 206 GPa, root diameter 0.8 x 13 mm, full 150 mm length) in series with an equal nut and bearing stiffness"}
     rated_force: {value: 4400 N, estimate: "screw dynamic load rating Ca used as rated force"}
     peak_force: {value: 6290 N, estimate: "screw static load rating C0a used as peak force"}
     max_speed: 600 mm/s
@@ -76,6 +83,7 @@ linear_drives:
   - name: THK SKR3310A rail 150
     type: ball-screw
     lead: 10 mm
+    axial_stiffness: {value: 58 N/um, estimate: "not printed; screw shaft E A / L (E 206 GPa, root diameter 0.8 x 13 mm, full 150 mm length) in series with an equal nut and bearing stiffness"}
     rated_force: {value: 2700 N, estimate: "screw dynamic load rating Ca used as rated force"}
     peak_force: {value: 3780 N, estimate: "screw static load rating C0a used as peak force"}
     max_speed: 1000 mm/s
@@ -88,6 +96,7 @@ linear_drives:
   - name: THK SKR3320A rail 150
     type: ball-screw
     lead: 20 mm
+    axial_stiffness: {value: 58 N/um, estimate: "not printed; screw shaft E A / L (E 206 GPa, root diameter 0.8 x 13 mm, full 150 mm length) in series with an equal nut and bearing stiffness"}
     rated_force: {value: 2620 N, estimate: "screw dynamic load rating Ca used as rated force"}
     peak_force: {value: 3770 N, estimate: "screw static load rating C0a used as peak force"}
     max_speed: 2000 mm/s

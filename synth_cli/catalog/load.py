@@ -36,6 +36,14 @@ GEAR_FIELDS = {
     "rated_torque": ("rated_torque_nm", "torque", True),
     "repeated_peak_torque": ("repeated_peak_torque_nm", "torque", True),
     "momentary_peak_torque": ("momentary_peak_torque_nm", "torque", True),
+    "torsion_t1": ("torsion_t1_nm", "torque", False),
+    "torsion_t2": ("torsion_t2_nm", "torque", False),
+    "torsion_k1": ("torsion_k1_nm_rad", "torsional_stiffness", False),
+    "torsion_k2": ("torsion_k2_nm_rad", "torsional_stiffness", False),
+    "torsion_k3": ("torsion_k3_nm_rad", "torsional_stiffness", False),
+    "torsional_rigidity": ("torsional_rigidity_nm_rad", "torsional_stiffness", False),
+    "backlash": ("backlash_rad", "angle", False),
+    "tilting_stiffness": ("tilting_stiffness_nm_rad", "torsional_stiffness", False),
     "max_input_speed": ("max_input_speed_rad_s", "speed", True),
     "input_inertia": ("input_inertia_kgm2", "inertia", True),
     "efficiency": ("efficiency", "efficiency", True),
@@ -45,6 +53,7 @@ GEAR_FIELDS = {
 }
 LINEAR_FIELDS = {
     "lead": ("lead_m", "length", True),
+    "axial_stiffness": ("axial_stiffness_n_m", "linear_stiffness", False),
     "rated_force": ("rated_force_n", "force", True),
     "peak_force": ("peak_force_n", "force", True),
     "max_speed": ("max_speed_m_s", "linear_speed", True),
@@ -58,6 +67,7 @@ MATERIAL_FIELDS = {
     "density": ("density_kg_m3", "density", True),
     "yield_strength": ("yield_strength_pa", "stress", True),
     "youngs_modulus": ("youngs_modulus_pa", "stress", False),
+    "shear_modulus": ("shear_modulus_pa", "stress", False),
 }
 _TEXT = {"name", "vendor", "source", "notes", "type"}
 _PROVENANCE = ("estimate", "derived", "source")
@@ -132,9 +142,29 @@ def _record(entry, fields, path: Path, what: str, index: int) -> dict:
         if out[big] < out[small]:
             raise CatalogError(f"{label}: field '{big}' ({out[big]:g}) is below "
                                f"'{small}' ({out[small]:g})")
+    if what == "gear":
+        _check_torsion(out, label)
     out["_estimated"], out["_notes"] = tuple(estimated), tuple(notes)
     out["_label"] = label
     return out
+
+
+_CURVE = ("torsion_t1", "torsion_t2", "torsion_k1", "torsion_k2", "torsion_k3")
+
+
+def _check_torsion(out: dict, label: str) -> None:
+    """A gear's stiffness is either the whole three-segment curve (T1 <= T2) or one rigidity."""
+    have = [k for k in _CURVE if GEAR_FIELDS[k][0] in out]
+    if have and len(have) < len(_CURVE):
+        missing = [k for k in _CURVE if k not in have]
+        raise CatalogError(f"{label}: field '{missing[0]}': required with {', '.join(have)} "
+                           f"(the curve needs {', '.join(_CURVE)})")
+    if have and "torsional_rigidity_nm_rad" in out:
+        raise CatalogError(f"{label}: field 'torsional_rigidity': give either it or the "
+                           f"torsion_t1..k3 curve, not both")
+    if have and out["torsion_t1_nm"] > out["torsion_t2_nm"]:
+        raise CatalogError(f"{label}: field 'torsion_t1' ({out['torsion_t1_nm']:g} N m) is above "
+                           f"'torsion_t2' ({out['torsion_t2_nm']:g} N m)")
 
 
 def _enum(cls, entry, label):

@@ -53,6 +53,26 @@ class Gear:
     length_m: float | None = None
     estimated: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    # torsional stiffness (see catalogs/README.md): a strain-wave gear's three-segment curve
+    # (T1 <= T2, K1, K2, K3) or a planetary gear's single rigidity, and its backlash
+    torsion_t1_nm: float | None = None
+    torsion_t2_nm: float | None = None
+    torsion_k1_nm_rad: float | None = None
+    torsion_k2_nm_rad: float | None = None
+    torsion_k3_nm_rad: float | None = None
+    torsional_rigidity_nm_rad: float | None = None
+    backlash_rad: float | None = None
+    tilting_stiffness_nm_rad: float | None = None
+
+    @property
+    def torsion_curve(self) -> tuple[float, float, float, float, float] | None:
+        """(T1, T2, K1, K2, K3): twist T/K1 up to T1, then slope 1/K2 up to T2, then 1/K3; a
+        single rigidity K is (0, 0, K, K, K). None when the catalog has no stiffness."""
+        if self.torsion_k1_nm_rad is not None:
+            return (self.torsion_t1_nm, self.torsion_t2_nm, self.torsion_k1_nm_rad,
+                    self.torsion_k2_nm_rad, self.torsion_k3_nm_rad)
+        k = self.torsional_rigidity_nm_rad
+        return None if k is None else (0.0, 0.0, k, k, k)
 
 
 @dataclass(frozen=True)
@@ -73,6 +93,7 @@ class LinearDrive:
     length_m: float | None = None        # along the joint axis
     estimated: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    axial_stiffness_n_m: float | None = None     # joint force per joint travel, N/m
 
     @property
     def ratio(self) -> float:
@@ -87,6 +108,7 @@ class Material:
     yield_strength_pa: float
     source: str
     youngs_modulus_pa: float | None = None
+    shear_modulus_pa: float | None = None
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ import math
 import re
 
 _RPM = 2 * math.pi / 60
+_ARCMIN = math.pi / 10800
 UNITS: dict[str, dict[str, float]] = {
     "torque": {"N m": 1.0, "Nm": 1.0, "mNm": 1e-3, "mN m": 1e-3},
     "speed": {"rpm": _RPM, "1/min": _RPM, "min^-1": _RPM, "rad/s": 1.0},
@@ -22,6 +23,11 @@ UNITS: dict[str, dict[str, float]] = {
     "linear_speed": {"m/s": 1.0, "mm/s": 1e-3},
     "density": {"kg/m^3": 1.0, "g/cm^3": 1e3},
     "stress": {"Pa": 1.0, "MPa": 1e6, "GPa": 1e9, "N/mm^2": 1e6},
+    "angle": {"rad": 1.0, "mrad": 1e-3, "arcmin": _ARCMIN, "arcsec": _ARCMIN / 60,
+              "deg": math.pi / 180},
+    "torsional_stiffness": {"Nm/rad": 1.0, "N m/rad": 1.0, "Nm/arcmin": 1 / _ARCMIN,
+                            "N m/arcmin": 1 / _ARCMIN},
+    "linear_stiffness": {"N/m": 1.0, "N/mm": 1e3, "N/um": 1e6},
 }
 DIMENSIONLESS = ("ratio", "efficiency")
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")

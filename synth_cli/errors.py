@@ -25,6 +25,10 @@ class CacheError(SynthError, OSError):
     """A cache entry or results file is unreadable or inconsistent."""
 
 
+class CacheWarning(UserWarning):
+    """A cache entry was unusable (damaged, foreign, incomplete) and has been rebuilt."""
+
+
 def did_you_mean(word, choices) -> str:
     """' (did you mean X?)' for the closest of `choices`, or ''."""
     import difflib

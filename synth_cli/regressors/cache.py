@@ -28,7 +28,7 @@ import h5py
 import numpy as np
 
 from .. import __version__
-from ..errors import CacheError
+from ..errors import CacheError, CacheWarning
 from ..symbolic import BaseParameters
 from .stack import FORMAT, RegressorStack, compute_stack, stack_key
 
@@ -45,10 +45,6 @@ def _max_bytes() -> int:
         return int(os.environ.get("SYNTH_CACHE_MAX_BYTES", DEFAULT_MAX_BYTES))
     except ValueError:
         return DEFAULT_MAX_BYTES
-
-
-class CacheWarning(UserWarning):
-    """A cache entry was unusable and has been rebuilt."""
 
 
 def default_cache_dir() -> Path:

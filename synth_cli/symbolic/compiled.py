@@ -6,9 +6,9 @@ and outputs are numpy arrays bound by pointer: no DM conversion, which costs mor
 arithmetic for large regressor stacks. Outputs are written transposed so that a C-ordered numpy
 array of shape (N, rows, cols) is the stack of row-major matrices.
 
-The shared object is cached on disk, keyed by a hash of the serialized function, the loop
-source, the casadi and synth versions, the compiler, its flags and the CPU; it is written under
-a temporary name and moved into place so concurrent processes are safe. Without a C compiler
+The shared object is cached on disk (`codecache.CodeCache`: checksummed before every load,
+bounded, safe with concurrent processes), keyed by a hash of the serialized function, the loop
+source, the casadi and synth versions, the compiler, its version and flags, and the CPU. Without a C compiler
 (or with SYNTH_NO_CODEGEN=1) the same interface runs on CasADi's virtual machine.
 """
 
@@ -29,6 +29,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import SolveError
+from .codecache import CodeCache, default_dir
 
 CFLAGS = ("-O3", "-march=native", "-fPIC", "-shared")
 # for functions evaluated a few times per build (regressor stacks of one candidate): gcc -O0
@@ -68,9 +69,7 @@ int synth_loop(long long n, const double** in, const long long* in_stride,
 
 
 def cache_dir() -> Path:
-    root = os.environ.get("SYNTH_CACHE_DIR") or os.environ.get("XDG_CACHE_HOME")
-    base = Path(root) if root else Path.home() / ".cache"
-    return (base if os.environ.get("SYNTH_CACHE_DIR") else base / "synth") / "codegen"
+    return default_dir()
 
 
 @lru_cache(maxsize=1)
@@ -81,6 +80,18 @@ def _compiler() -> str | None:
         if cc and shutil.which(cc):
             return cc
     return None
+
+
+@lru_cache(maxsize=1)
+def _compiler_version() -> str:
+    cc = _compiler()
+    if cc is None:
+        return ""
+    try:
+        return subprocess.run([cc, "--version"], capture_output=True, text=True,
+                              timeout=30).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return cc
 
 
 @lru_cache(maxsize=1)
@@ -247,32 +258,40 @@ class BoundCall:
             raise SolveError(f"{self.f.name}: evaluation failed")
 
 
+def _compile(f: ca.Function, name: str, cc: str, flags, so: Path) -> None:
+    """C code for `f` plus the sample loop, compiled to the shared object `so`."""
+    with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
+        gen = ca.CodeGenerator(f"{name}.c", {"with_header": False, "casadi_int": "long long"})
+        gen.add(f)
+        gen.generate(tmp + os.sep)
+        src = Path(tmp) / f"{name}.c"
+        loop = _LOOP.replace("FNAME", f.name()).replace("NIN", str(f.n_in())) \
+                    .replace("NOUT", str(f.n_out()))
+        src.write_text(src.read_text() + loop)
+        # relative names: the object does not depend on the temporary folder
+        proc = subprocess.run([cc, *flags, src.name, "-o", "out.so", "-lm"], cwd=tmp,
+                              capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise SolveError(f"compiling {f.name()} failed: {proc.stderr.strip()[:500]}")
+        shutil.copyfile(Path(tmp) / "out.so", so)
+
+
+def library_key(*parts) -> str:
+    """SHA-256 of `parts` and of everything else a shared object depends on: the casadi and
+    synth versions, the compiler and its version, and the CPU."""
+    key = hashlib.sha256()
+    for part in (*parts, ca.__version__, __version__, _compiler(), _compiler_version(), _cpu()):
+        key.update(str(part).encode())
+        key.update(b"\0")
+    return key.hexdigest()
+
+
 def _load(f: ca.Function, cflags=CFLAGS):
     cc = _compiler()
     flags = tuple(cflags) + _openmp_flag()
-    key = hashlib.sha256()
-    for part in (f.serialize(), _LOOP, ca.__version__, __version__, cc, " ".join(flags), _cpu()):
-        key.update(str(part).encode())
-    digest = key.hexdigest()[:24]
-    folder = cache_dir()
-    so = folder / f"{f.name()}_{digest}.so"
-    if not so.exists():
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=folder) as tmp:
-            name = f"{f.name()}_{digest}"
-            gen = ca.CodeGenerator(f"{name}.c", {"with_header": False, "casadi_int": "long long"})
-            gen.add(f)
-            gen.generate(tmp + os.sep)
-            src = Path(tmp) / f"{name}.c"
-            loop = _LOOP.replace("FNAME", f.name()).replace("NIN", str(f.n_in())) \
-                        .replace("NOUT", str(f.n_out()))
-            src.write_text(src.read_text() + loop)
-            part = Path(tmp) / f"{name}.so"
-            proc = subprocess.run([cc, *flags, str(src), "-o", str(part), "-lm"],
-                                  capture_output=True, text=True)
-            if proc.returncode != 0:
-                raise SolveError(f"compiling {f.name()} failed: {proc.stderr.strip()[:500]}")
-            os.replace(part, so)
+    key = library_key(f.serialize(), _LOOP, " ".join(flags))
+    so = CodeCache(cache_dir()).get(
+        f.name(), key, lambda path: _compile(f, f"{f.name()}_{key[:24]}", cc, flags, path))
     lib = ctypes.CDLL(str(so))
     lib.synth_loop.restype = ctypes.c_int
     lib.synth_loop.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p,

@@ -21,6 +21,7 @@ COMMANDS = {
     "show": "synth_cli.cli.show:show",
     "plot": "synth_cli.cli.plot:plot",
     "export-urdf": "synth_cli.cli.export_urdf:export_urdf",
+    "animate": "synth_cli.cli.animate:animate",
 }
 
 

@@ -105,6 +105,16 @@ def rot_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
     return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
 
 
+def rpy_of(r) -> tuple[float, float, float]:
+    """(roll, pitch, yaw) with r = RotZ(yaw) RotY(pitch) RotX(roll): the inverse of `rot_rpy`
+    (also URDF's convention)."""
+    r = np.asarray(r, dtype=float)
+    pitch = math.atan2(-r[2, 0], math.hypot(r[0, 0], r[1, 0]))
+    if abs(math.cos(pitch)) < 1e-12:  # gimbal lock: everything into yaw
+        return 0.0, pitch, math.atan2(-r[0, 1], r[1, 1])
+    return math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])
+
+
 def _h(rot=None, p=(0.0, 0.0, 0.0)) -> np.ndarray:
     m = np.eye(4)
     if rot is not None:

@@ -273,10 +273,24 @@ def test_show_json(reference, capsys):
             np.sqrt(np.mean(tau**2)) / r.limits["rated_torque"][i], rel=1e-12)
         assert joint["use_max_speed"] == pytest.approx(
             np.abs(r.qd[:, i]).max() / r.limits["max_speed"][i], rel=1e-12)
+    # the parts: a tube or none per link, drive masses and housings per joint, mass breakdown
+    assert [link["link"] for link in detail["links"]] == [1, 2, 3]
+    for link in detail["links"]:
+        i = link["link"] - 1
+        if link["tube"] is None:
+            assert not np.isfinite(r.tubes["outer_diameter_m"][i])
+        else:
+            assert link["tube"]["mass_kg"] == r.tubes["mass_kg"][i]
+            assert link["tube"]["material"] == r.material == "Al 6061-T6"
+    assert [d["motor_mass_kg"] for d in detail["drives"]] == list(r.drives["motor_mass_kg"])
+    assert detail["mass"]["total_kg"] == pytest.approx(sum(
+        detail["mass"][k] for k in ("drives_kg", "tubes_kg", "payload_kg")), rel=1e-12)
     assert main(["show", str(reference), "--structure", name]) == 0
     text = capsys.readouterr().out
     assert "max|tau|" in text and "tightest margin" in text
-    assert sum(line.strip().startswith(("1 ", "2 ", "3 ")) for line in text.splitlines()) == 3
+    assert "tube: outer diameter x wall" in text and "mass: drives" in text
+    # three rows each: drive table, tubes per link, drive masses per joint
+    assert sum(line.strip().startswith(("1 ", "2 ", "3 ")) for line in text.splitlines()) == 9
 
 
 def test_plot_writes_pngs(reference, tmp_path):

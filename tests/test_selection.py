@@ -57,11 +57,16 @@ def test_delta_assembly_by_hand(scara_stack, cat):
     total = 0.0
     for j in range(4):
         trans = (cat.gears if j != 2 else cat.linear_drives)[x[2 * j + 1]]
-        m = cat.motors[x[2 * j]].mass_kg + trans.mass_kg
-        total += m
-        if j > 0:                                   # drive j+1 on link j, at O_{j+1}
-            expect[10 * (j - 1):10 * j] += barycentric_to_delta(m, sp.geometry.joint_pos[j],
-                                                                np.zeros((3, 3)))
+        motor = cat.motors[x[2 * j]]
+        total += motor.mass_kg + trans.mass_kg
+        if j > 0:          # drive j+1 on link j: two solid cylinders about z_{j+1} at O_{j+1}
+            u = sp.geometry.joint_axis[j]
+            for part in (motor, trans):
+                m, r, length = part.mass_kg, part.diameter_m / 2, part.length_m
+                ic = (m * (3 * r**2 + length**2) / 12 * (np.eye(3) - np.outer(u, u))
+                      + m * r**2 / 2 * np.outer(u, u))
+                expect[10 * (j - 1):10 * j] += barycentric_to_delta(
+                    m, sp.geometry.joint_pos[j], ic)
     for k, i in enumerate(sp.tube_links):
         od = cat.tubes.outer_diameters_m[x[8 + 2 * k]]
         wall = cat.tubes.wall_thicknesses_m[x[9 + 2 * k]]

@@ -9,6 +9,7 @@ import click
 import numpy as np
 
 from .options import fmt_option, results_argument
+from .parts import parts_detail, parts_tables
 
 
 def ranking_table(rows) -> str:
@@ -53,6 +54,7 @@ def _detail(r) -> dict:
                     if np.size(margin) == len(r.motor) else np.ravel(margin).tolist()
             joints.append(entry)
         out["joints"] = joints
+    out.update(parts_detail(r))
     return out
 
 
@@ -124,6 +126,7 @@ def show(results, fmt, name, pareto):
     joints = detail.get("joints", [])
     if joints:
         lines.append(drive_table(joints))
+    lines += parts_tables(detail)
     for stage, seconds in detail["timings_s"].items():
         lines.append(f"  time {stage:<20} {seconds:8.3f} s")
     click.echo("\n".join(line for line in lines if line))

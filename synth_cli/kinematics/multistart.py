@@ -20,6 +20,7 @@ from .problems import cached_problem
 from .result import (Candidate, KinematicResult, Objectives, ResultStatus, SolverStatus,
                      StartRecord)
 from .starts import generate_starts, warm_starts
+from .toolframe import realign
 
 log = logging.getLogger(__name__)
 DISTINCT = 1e-4  # optima whose four objective values agree to this (relative) are copies
@@ -128,7 +129,8 @@ def _candidate(problem: Loop2Problem, kin: BatchKinematics, terms, rec: StartRec
                  for key, v in (("x", base_pl.x), ("y", base_pl.y), ("z", base_pl.z),
                                 ("yaw", base_pl.yaw)))
     transform = base_pl.matrix(values)
-    chain = dataclasses.replace(problem.chain, joints=joints, nominal=rho_named)
+    chain = dataclasses.replace(problem.chain, joints=joints, nominal=rho_named,
+                                ee=realign(problem.chain.ee, problem.chain, rho, problem.dof))
     return Candidate(chain=chain,
                      rho=rho_named, base=base, base_transform=transform, t_s=problem.traj.t_s,
                      q=q, qd=qd, qdd=qdd,

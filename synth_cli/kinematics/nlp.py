@@ -33,6 +33,7 @@ from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
 from .nominal import NominalLinks, nominal_delta
+from .toolframe import UP, heading_axis, tool_placement
 
 CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction of the limit
 JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the limits
@@ -93,9 +94,7 @@ class Loop2Problem:
         base = Placement(x=free(b.x_m, "base_x", b.x_m[0]), y=free(b.y_m, "base_y", b.y_m[0]),
                          z=free(b.z_m, "base_z", b.z_m[0]),
                          yaw="base_yaw" if b.yaw_free else b.yaw_rad)
-        tx, ty, tz = task.tool_offset_m
-        self.chain = structure.chain(base=base, ee=Placement(x=tx, y=ty, z=tz))
-        self.model = build_model(self.chain)
+        self.chain = structure.chain(base=base)
         self.n = self.chain.n
         self.dof: TaskDoF = task.dof
         self.rows = list(task.dof.indices)
@@ -110,6 +109,11 @@ class Loop2Problem:
         self.m = len(self.kp.index)
         self.mu_min = mu_bound(CONDITION_MARGIN * task.conditioning.max_condition, self.n)
         self._bounds()
+        # the tool frame (kinematics/toolframe.py); bounds do not depend on it
+        tool = tool_placement(self.chain, (self.rho_lo + self.rho_hi) / 2, task.dof,
+                              task.tool_offset_m)
+        self.chain = structure.chain(base=base, ee=tool)
+        self.model = build_model(self.chain)
         ts = traj.twist[:, self.rows] * self.row_scale
         tr = traj.twist_rate[:, self.rows] * self.row_scale
         self.v_ref = max(float(np.abs(ts).max()), 1e-2)
@@ -165,12 +169,7 @@ class Loop2Problem:
         the yaw compared with the task's. The frame's x axis when it is horizontal."""
         rho = (self.rho_lo + self.rho_hi) / 2
         _, r9, _ = self.kin(np.zeros(self.n), rho)
-        up = np.asarray(r9).reshape(3, 3, order="F").T @ np.array([0.0, 0.0, 1.0])
-        for axis in np.eye(3):
-            h = axis - (axis @ up) * up
-            if np.linalg.norm(h) > 0.5:
-                return h / np.linalg.norm(h)
-        raise AssertionError("unreachable: two unit axes cannot both be near vertical")
+        return heading_axis(np.asarray(r9).reshape(3, 3, order="F").T @ UP)
 
     # -- NLP -----------------------------------------------------------------------------
     # The NLP is a sum over keypoints: every nonlinear constraint and objective term of a

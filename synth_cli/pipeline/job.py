@@ -228,11 +228,14 @@ def _run(spec) -> StructureResult:
             break
         selection = new_selection
         links = _nominal_links(round_best.design.best, round_best.problem.space, NominalLinks)
-    return _result(structure, best, timings, rounds)
+    return _result(structure, best, timings, rounds, payload)
 
 
-def _result(structure, best: _Best, timings, rounds) -> StructureResult:
+def _result(structure, best: _Best, timings, rounds, payload) -> StructureResult:
+    from ..selection.parts import design_parts
+
     design, space, stack, cand = best.design.best, best.problem.space, best.stack, best.candidate
+    parts = design_parts(space, design.genome, payload.mass_kg)
     x = np.asarray([design.genome])
     delta = np.asarray(space.delta(x)).reshape(-1)
     drives = space.drive_properties(x)
@@ -257,4 +260,5 @@ def _result(structure, best: _Best, timings, rounds) -> StructureResult:
         q=cand.q, qd=cand.qd, qdd=cand.qdd, delta=delta, rotor_inertia_kgm2=rotor,
         motor=design.motors, gear=design.transmissions, tau=tau,
         margins=_margins(design, len(structure.joints)), limits=limits,
-        pareto=_front(best.problem, best.design))
+        tubes=parts["tubes"], material=best.problem.settings.material, drives=parts["drives"],
+        mass_breakdown=parts["mass"], pareto=_front(best.problem, best.design))

@@ -37,6 +37,10 @@ _ARRAYS = {  # dataset path inside a structure group -> StructureResult attribut
     "design/rotor_inertia": "rotor_inertia_kgm2",
     "dynamics/tau": "tau",
 }
+# tables of one group each: prefix in the checksum -> (group path, StructureResult attribute)
+_TABLES = {"margins": ("margins", "margins"), "limits": ("design/limits", "limits"),
+           "tubes": ("design/tubes", "tubes"), "drives": ("design/drives", "drives"),
+           "mass": ("design/mass", "mass_breakdown")}
 _COMPRESS = dict(compression="gzip", compression_opts=4, shuffle=True)
 
 
@@ -57,10 +61,13 @@ def checksum(result: StructureResult) -> str:
         if value is not None:
             h.update(path.encode())
             h.update(np.ascontiguousarray(value, dtype=np.float64).tobytes())
-    for prefix, table in (("margins", result.margins), ("limits", result.limits)):
+    for prefix, (_, attr) in _TABLES.items():
+        table = getattr(result, attr)
         for key in sorted(table):
             h.update(f"{prefix}/{key}".encode())
             h.update(np.ascontiguousarray(table[key], dtype=np.float64).tobytes())
+    if result.material:
+        h.update(f"material/{result.material}".encode())
     if result.pareto is not None:  # only multi-objective runs: other checksums unchanged
         for part in front_digest(result.pareto):
             h.update(PARETO.encode())
@@ -89,10 +96,11 @@ def write_structure(group: h5py.Group, r: StructureResult) -> None:
         group.create_dataset("design/gear", data=np.array(r.gear, dtype=object), dtype=STR)
     if np.isfinite(r.objective) and r.status is Status.OK:
         group.create_dataset("design/objective", data=float(r.objective))
-    for key, value in r.margins.items():
-        _dataset(group, f"margins/{key}", np.asarray(value, dtype=np.float64))
-    for key, value in r.limits.items():
-        _dataset(group, f"design/limits/{key}", np.asarray(value, dtype=np.float64))
+    for path, attr in _TABLES.values():
+        for key, value in getattr(r, attr).items():
+            _dataset(group, f"{path}/{key}", np.asarray(value, dtype=np.float64))
+    if r.material:
+        group.require_group("design/tubes").attrs["material"] = r.material
     if r.pareto is not None:
         write_front(group.create_group(PARETO), r.pareto)
     group.attrs["sha256"] = checksum(r)
@@ -116,10 +124,12 @@ def read_structure(group: h5py.Group, name: str) -> StructureResult:
     if "design/motor" in group:
         r.motor = tuple(_text(s) for s in group["design/motor"][()])
         r.gear = tuple(_text(s) for s in group["design/gear"][()])
-    if "margins" in group:
-        r.margins = {k: group["margins"][k][()] for k in group["margins"]}
-    if "design/limits" in group:
-        r.limits = {k: group["design/limits"][k][()] for k in group["design/limits"]}
+    for path, attr in _TABLES.values():
+        if path in group:
+            setattr(r, attr, {k: group[path][k][()] for k in group[path]})
+    r.mass_breakdown = {k: float(v) for k, v in r.mass_breakdown.items()}
+    if "design/tubes" in group:
+        r.material = str(group["design/tubes"].attrs.get("material", ""))
     if PARETO in group:
         r.pareto = read_front(group[PARETO])
     if a.get("sha256") != checksum(r):

@@ -28,8 +28,12 @@ class StructureResult:
     to the joint); motor, gear: component names per joint; tau: N_T x n joint torques of the
     final design; margins: constraint name -> per-joint margin (1 - used/limit, >= 0 feasible);
     limits: per-joint limits of the selected drives seen at the joint (for plots), e.g.
-    peak_torque (N m or N), rated_torque, max_speed (rad/s or m/s); pareto: the front of a
-    multi-objective selection (None for one objective).
+    peak_torque (N m or N), rated_torque, max_speed (rad/s or m/s);
+    tubes: per link outer_diameter_m, wall_m, length_m (NaN: no tube), mass_kg, and material
+    (the tubes' material); drives: per joint motor_mass_kg, transmission_mass_kg and the
+    housing sizes motor_/transmission_ diameter_m, length_m; mass_breakdown: drives_kg,
+    tubes_kg, payload_kg, total_kg (see selection.parts);
+    pareto: the front of a multi-objective selection (None for one objective).
     """
 
     name: str
@@ -56,6 +60,10 @@ class StructureResult:
     objectives: dict[str, float] = field(default_factory=dict)
     attempts: int = 1
     pareto: ParetoFront | None = None
+    tubes: dict[str, np.ndarray] = field(default_factory=dict)
+    material: str = ""
+    drives: dict[str, np.ndarray] = field(default_factory=dict)
+    mass_breakdown: dict[str, float] = field(default_factory=dict)
 
     @property
     def sort_key(self):

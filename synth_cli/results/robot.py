@@ -2,21 +2,15 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 
 import numpy as np
 
-from ..chain import MDH_KEYS, Chain, Joint, Placement
+from ..chain import MDH_KEYS, Chain, Joint, Placement, rpy_of
 from .record import StructureResult
 
 
-def rpy(r: np.ndarray) -> tuple[float, float, float]:
-    """(roll, pitch, yaw) with R = RotZ(yaw) RotY(pitch) RotX(roll) (also URDF's convention)."""
-    pitch = math.atan2(-r[2, 0], math.hypot(r[0, 0], r[1, 0]))
-    if abs(math.cos(pitch)) < 1e-12:  # gimbal lock: everything into yaw
-        return 0.0, pitch, math.atan2(-r[0, 1], r[1, 1])
-    return math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])
+rpy = rpy_of  # (roll, pitch, yaw) of a rotation matrix, URDF's convention
 
 
 def placement_of(t: np.ndarray | None) -> Placement:

@@ -61,6 +61,15 @@ def point_mass_column(p) -> np.ndarray:
     return np.concatenate([_six(s.T @ s), p, [1.0]])
 
 
+def housing_columns(axis) -> tuple[np.ndarray, np.ndarray]:
+    """delta of an inertia s_perp (I - u u^T) + s_ax u u^T about the frame origin (a cylinder
+    with axis u centred there, without its mass) is s_perp a + s_ax b: returns (a, b)."""
+    u = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    uu = np.outer(u, u)
+    return (np.concatenate([_six(np.eye(3) - uu), np.zeros(4)]),
+            np.concatenate([_six(uu), np.zeros(4)]))
+
+
 def tube_columns(end) -> tuple[np.ndarray, np.ndarray]:
     """delta of a thin-walled-or-not tube from the origin to `end` is m a + s b, with the mass m
     and s = m (R^2 + r^2) (outer and inner radius): returns (a, b)."""

@@ -5,23 +5,30 @@ joint, a linear drive for a prismatic one); per link with a tube (length > 1 mm)
 diameter index and a wall-thickness index. Catalog entries are sorted by size, so neighbouring
 indices are similar parts.
 
-delta is affine in a few design quantities c: the drive mass m_j of joints j >= 2 (motor plus
-transmission, a point mass at O_j on link j-1; the drive of joint 1 sits on the base), and per
-tube its mass m and s = m (R^2 + r^2). delta = delta_0 + A c, where delta_0 is the payload (on
-the last link) plus any fixed extra delta. Rotor and gear-input inertia act at joint j as
-ratio^2 (J_motor + J_input) qdd_j and are kept apart from delta.
+delta is affine in a few design quantities c. The drive of joint j >= 2 sits on link j-1 (the
+drive of joint 1 on the base): its motor and its transmission are each a solid cylinder of the
+catalog mass and housing size (`catalog.housing`), coaxial with the joint axis z_j and centred
+at O_j; per drive this gives three quantities, the mass m_j and, with u = z_j, the inertia about
+O_j s_perp (I - u u^T) + s_ax u u^T, where s_perp = sum m (3 r^2 + L^2) / 12 and
+s_ax = sum m r^2 / 2 over its two parts. Per tube: its mass m and s = m (R^2 + r^2).
+delta = delta_0 + A c, where delta_0 is the payload (on the last link) plus any fixed extra
+delta. Rotor and gear-input inertia act at joint j as ratio^2 (J_motor + J_input) qdd_j and are
+kept apart from delta.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from ..catalog import Catalogs
 from ..chain import JointType
 from ..errors import ConfigError
-from .geometry import LinkGeometry, point_mass_column, tube_columns, tube_frame
+from ..catalog.housing import housing_of
+from .geometry import (LinkGeometry, housing_columns, point_mass_column, tube_columns,
+                       tube_frame)
 from .settings import Payload
 
 MIN_TUBE_M = 1e-3
@@ -60,18 +67,23 @@ class DesignSpace:
             names += [f"tube_od{i + 1}", f"tube_wall{i + 1}"]
         return names
 
+    @cached_property
+    def _tables(self):
+        """Per-part arrays of the motor, gear and linear-drive catalogs (built once)."""
+        cat = self.catalogs
+        return _motor_table(cat), _gear_table(cat), _linear_table(cat)
+
     # -- component properties for a population X (P x n_genes) -----------------------------
     def drive_properties(self, X) -> dict[str, np.ndarray]:
         """Per joint and design (n x P): ratio, efficiency, reflected inertia, masses, limits."""
         X = np.asarray(X)
-        cat = self.catalogs
         mot = X[:, 0:2 * self.n:2].T
         tr = X[:, 1:2 * self.n:2].T
-        m = _motor_table(cat)
-        g, lin = _gear_table(cat), _linear_table(cat)
+        m, g, lin = self._tables
         out = {k: np.empty(mot.shape) for k in
                ("ratio", "eta", "j_in", "mass", "t_peak", "t_rated", "w_max", "in_w_max",
-                "out_peak", "out_rated", "out_v_max")}
+                "out_peak", "out_rated", "out_v_max", "s_perp", "s_ax", "motor_mass",
+                "transmission_mass")}
         for j in range(self.n):
             tab = g if self.types[j] is JointType.R else lin
             k, t = mot[j], tr[j]
@@ -79,6 +91,9 @@ class DesignSpace:
             out["eta"][j] = tab["eta"][t]
             out["j_in"][j] = m["j"][k] + tab["j_in"][t]
             out["mass"][j] = m["mass"][k] + tab["mass"][t]
+            out["motor_mass"][j], out["transmission_mass"][j] = m["mass"][k], tab["mass"][t]
+            out["s_perp"][j] = m["s_perp"][k] + tab["s_perp"][t]
+            out["s_ax"][j] = m["s_ax"][k] + tab["s_ax"][t]
             out["t_peak"][j], out["t_rated"][j], out["w_max"][j] = (m["t_peak"][k],
                                                                     m["t_rated"][k], m["w"][k])
             out["in_w_max"][j] = tab["in_w"][t]
@@ -103,11 +118,14 @@ class DesignSpace:
                 "w_torsion": 2 * w_bend}
 
     def quantities(self, X, drives=None, tubes=None) -> np.ndarray:
-        """c (n_c x P): drive masses of joints 2..n, then per tube (m, m (R^2 + r^2))."""
+        """c (n_c x P): per drive of joints 2..n (m, s_perp, s_ax), then per tube
+        (m, m (R^2 + r^2))."""
         drives = drives or self.drive_properties(X)
         tubes = tubes or self.tube_properties(X)
         s = tubes["mass"] * (tubes["R"] ** 2 + tubes["r"] ** 2)
-        parts = [drives["mass"][1:]]
+        p = drives["mass"].shape[1]
+        parts = [np.stack([drives["mass"][1:], drives["s_perp"][1:], drives["s_ax"][1:]],
+                          axis=1).reshape(-1, p)]
         if self.tube_links:
             parts.append(np.stack([tubes["mass"], s], axis=1).reshape(-1, tubes["mass"].shape[1]))
         return np.concatenate(parts, axis=0)
@@ -122,9 +140,17 @@ class DesignSpace:
         return drives["mass"].sum(axis=0) + tubes["mass"].sum(axis=0)
 
 
+def _cylinder_moments(parts) -> dict[str, np.ndarray]:
+    """Per part: s_perp = m (3 r^2 + L^2) / 12 and s_ax = m r^2 / 2 of its housing cylinder."""
+    size = np.array([housing_of(p) for p in parts]).reshape(-1, 2)
+    mass = np.array([p.mass_kg for p in parts])
+    r2, l2 = (size[:, 0] / 2) ** 2, size[:, 1] ** 2
+    return {"s_perp": mass * (3 * r2 + l2) / 12, "s_ax": mass * r2 / 2}
+
+
 def _motor_table(cat: Catalogs) -> dict[str, np.ndarray]:
     ms = cat.motors
-    return {"j": np.array([m.rotor_inertia_kgm2 for m in ms]),
+    return {**_cylinder_moments(ms), "j": np.array([m.rotor_inertia_kgm2 for m in ms]),
             "mass": np.array([m.mass_kg for m in ms]),
             "t_peak": np.array([m.peak_torque_nm for m in ms]),
             "t_rated": np.array([m.rated_torque_nm for m in ms]),
@@ -133,7 +159,7 @@ def _motor_table(cat: Catalogs) -> dict[str, np.ndarray]:
 
 def _gear_table(cat: Catalogs) -> dict[str, np.ndarray]:
     gs = cat.gears
-    return {"ratio": np.array([g.ratio for g in gs]), "eta": np.array([g.efficiency for g in gs]),
+    return {**_cylinder_moments(gs), "ratio": np.array([g.ratio for g in gs]), "eta": np.array([g.efficiency for g in gs]),
             "j_in": np.array([g.input_inertia_kgm2 for g in gs]),
             "mass": np.array([g.mass_kg for g in gs]),
             "in_w": np.array([g.max_input_speed_rad_s for g in gs]),
@@ -143,7 +169,7 @@ def _gear_table(cat: Catalogs) -> dict[str, np.ndarray]:
 
 def _linear_table(cat: Catalogs) -> dict[str, np.ndarray]:
     ds = cat.linear_drives
-    return {"ratio": np.array([d.ratio for d in ds]), "eta": np.array([d.efficiency for d in ds]),
+    return {**_cylinder_moments(ds), "ratio": np.array([d.ratio for d in ds]), "eta": np.array([d.efficiency for d in ds]),
             "j_in": np.array([d.inertia_kgm2 for d in ds]),
             "mass": np.array([d.mass_kg for d in ds]),
             # the linear speed limit, expressed as the screw (input) speed
@@ -174,9 +200,11 @@ def design_space(chain, geometry: LinkGeometry, catalogs: Catalogs, payload: Pay
         upper += [len(catalogs.tubes.outer_diameters_m), len(catalogs.tubes.wall_thicknesses_m)]
     cols = []
     for j in range(1, n):                           # drive of joint j+1 (1-based) on link j
-        col = np.zeros(10 * n)
-        col[10 * (j - 1):10 * j] = point_mass_column(geometry.joint_pos[j])
-        cols.append(col)
+        perp, ax = housing_columns(geometry.joint_axis[j])
+        for v in (point_mass_column(geometry.joint_pos[j]), perp, ax):
+            col = np.zeros(10 * n)
+            col[10 * (j - 1):10 * j] = v
+            cols.append(col)
     rots = []
     for i in tube_links:
         a, b = tube_columns(geometry.tube_end[i])

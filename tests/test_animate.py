@@ -89,14 +89,17 @@ def test_bodies_to_scale_and_on_the_path(results):
     reader = ResultsReader(results)
     r = reader.structure("S3RRP1")
     od, housing = stored_geometry(r)
-    np.testing.assert_array_equal(od, r.pareto.tube_outer_diameter_m[0])
+    stored = getattr(r, "tubes", None) or {}  # design/tubes, else the front's row 0
+    np.testing.assert_array_equal(od, stored.get("outer_diameter_m",
+                                                 r.pareto.tube_outer_diameter_m[0]))
     shapes = robot_shapes(3, od, housing)
     tubes = {s.name: s for s in shapes if s.kind == "tube"}
     assert tubes, "the stored design has tubes"
     for i in range(3):
         if np.isfinite(od[i]):
             assert tubes[f"link{i + 1}"].radius_m == pytest.approx(od[i] / 2, rel=1e-15)
-    assert {s.kind for s in shapes if s.name.startswith("drive")} == {"marker"}
+    no_housing = robot_shapes(3, od, None)
+    assert {s.kind for s in no_housing if s.name.startswith("drive")} == {"marker"}
     chain, rho = chain_of(r)
     fk = build_model(chain).fk
     idx = frame_indices(len(r.q), 7)
@@ -105,6 +108,36 @@ def test_bodies_to_scale_and_on_the_path(results):
     a, b = endpoints(shapes, np.array(fr), np.array(te))
     last = [s.name for s in shapes].index("link3")
     np.testing.assert_allclose(b[:, last], reader.trajectory["position"][idx], atol=1e-8)
+
+
+def test_stored_housings_are_drawn_as_cylinders(results, tmp_path):
+    """With housing sizes and tubes stored per joint and link (design/drives, design/tubes),
+    each drive is its motor's and its transmission's cylinder on the joint axis."""
+    from PIL import Image
+
+    reader = ResultsReader(results)
+    r = reader.structure("S3RRP1")
+    od = np.array([0.03, np.nan, 0.02])
+    r.tubes = {"outer_diameter_m": od}
+    r.drives = {"motor_diameter_m": np.array([0.09, 0.09, 0.04]),
+                "motor_length_m": np.array([0.03, 0.03, 0.06]),
+                "transmission_diameter_m": np.array([0.05, 0.05, 0.03]),
+                "transmission_length_m": np.array([0.04, 0.04, 0.2])}
+    tubes, housing = stored_geometry(r)
+    np.testing.assert_array_equal(tubes, od)
+    shapes = {s.name: s for s in robot_shapes(3, tubes, housing)}
+    assert shapes["link1"].radius_m == 0.015 and shapes["link2"].kind == "line"
+    for j in (1, 2, 3):
+        parts = [shapes[f"drive{j}_1"], shapes[f"drive{j}_2"]]
+        got = sorted((2 * s.radius_m, s.point_b[2] - s.point_a[2]) for s in parts)
+        want = sorted(zip((r.drives[f"{p}_diameter_m"][j - 1] for p in ("motor", "transmission")),
+                          (r.drives[f"{p}_length_m"][j - 1] for p in ("motor", "transmission"))))
+        np.testing.assert_allclose(got, want, rtol=1e-15)
+        assert all(s.kind == "drive" and s.frame_a == s.frame_b == j
+                   and s.point_a[2] == -s.point_b[2] for s in parts)  # centred at O_j on z_j
+    assert animate(r, reader.trajectory, "2T1R", tmp_path / "h.gif", max_frames=4) == 4
+    with Image.open(tmp_path / "h.gif") as im:
+        assert im.n_frames == 4
 
 
 def test_silhouettes_of_cylinders():

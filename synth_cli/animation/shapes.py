@@ -8,8 +8,9 @@ what the results store:
   link n) with the selected tube's outer diameter (loop 3's tube segment); a link without a
   tube, or whose tube is not stored, is drawn as a thin line (radius None);
 - the base offset O_0..O_1: a thin line;
-- drive j (1..n): a cylinder on the joint axis z_j centred at O_j when its housing (diameter,
-  length) is known, otherwise a marker at O_j.
+- drive j (1..n): its motor and its transmission, each a cylinder of the stored housing
+  diameter and length on the joint axis z_j centred at O_j (how `design/delta` places them);
+  a marker at O_j when the results store no housing sizes.
 """
 
 from __future__ import annotations
@@ -33,8 +34,8 @@ class Shape:
 
 
 def robot_shapes(n: int, tube_od_m=None, housing_m=None) -> tuple[Shape, ...]:
-    """tube_od_m: n outer diameters (NaN or None: no tube known); housing_m: n (diameter,
-    length) pairs of the drive housings, or None (markers)."""
+    """tube_od_m: n outer diameters (NaN or None: no tube known); housing_m: per joint a list
+    of (diameter, length) cylinders (motor, transmission), or None (markers)."""
     tube_od_m = [None] * n if tube_od_m is None else list(tube_od_m)
     shapes = [Shape("base", "line", 0, ORIGIN, 1, ORIGIN)]
     for i in range(1, n + 1):
@@ -43,24 +44,35 @@ def robot_shapes(n: int, tube_od_m=None, housing_m=None) -> tuple[Shape, ...]:
         shapes.append(Shape(f"link{i}", "tube" if known else "line", i, ORIGIN, i + 1, ORIGIN,
                             float(od) / 2 if known else None))
     for j in range(1, n + 1):
-        size = None if housing_m is None else housing_m[j - 1]
-        if size is None or not np.all(np.isfinite(size)):
+        parts = [] if housing_m is None else [
+            (float(d), float(length)) for d, length in housing_m[j - 1]
+            if np.isfinite(d) and np.isfinite(length) and d > 0 and length > 0]
+        if not parts:
             shapes.append(Shape(f"drive{j}", "marker", j, ORIGIN, j, ORIGIN))
-        else:
-            d, length = (float(v) for v in size)
-            shapes.append(Shape(f"drive{j}", "drive", j, (0.0, 0.0, -length / 2), j,
-                                (0.0, 0.0, length / 2), d / 2))
+        for k, (d, length) in enumerate(sorted(parts, reverse=True)):  # the widest first
+            shapes.append(Shape(f"drive{j}" + (f"_{k + 1}" if len(parts) > 1 else ""), "drive",
+                                j, (0.0, 0.0, -length / 2), j, (0.0, 0.0, length / 2), d / 2))
     return tuple(shapes)
 
 
-def stored_geometry(result) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """(tube outer diameter per link, drive housing (diameter, length) per joint) as far as
-    the results store them: the tubes of the stored design from its Pareto front (row 0 is
-    the stored design); housings are not stored yet (None: drives drawn as markers)."""
-    front = getattr(result, "pareto", None)
-    tubes = np.asarray(front.tube_outer_diameter_m[0], dtype=float) if front is not None \
-        and len(front) else None
-    return tubes, None
+def stored_geometry(result) -> tuple[np.ndarray | None, list | None]:
+    """(tube outer diameter per link, per joint the housing cylinders (diameter, length) of
+    its motor and transmission) as far as the results store them: `design/tubes` and
+    `design/drives` where present, else the stored design's tubes from its Pareto front (row 0
+    is the stored design) and no housings (drives drawn as markers)."""
+    tubes = getattr(result, "tubes", None) or {}
+    drives = getattr(result, "drives", None) or {}
+    od = tubes.get("outer_diameter_m")
+    if od is None:
+        front = getattr(result, "pareto", None)
+        od = front.tube_outer_diameter_m[0] if front is not None and len(front) else None
+    housing = None
+    parts = ("motor", "transmission")
+    if all(f"{p}_{k}_m" in drives for p in parts for k in ("diameter", "length")):
+        size = [(np.ravel(drives[f"{p}_diameter_m"]), np.ravel(drives[f"{p}_length_m"]))
+                for p in parts]
+        housing = [[(d[j], length[j]) for d, length in size] for j in range(len(size[0][0]))]
+    return (None if od is None else np.asarray(od, dtype=float)), housing
 
 
 def endpoints(shapes, frames: np.ndarray, t_ee: np.ndarray):

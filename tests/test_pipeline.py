@@ -161,22 +161,22 @@ def test_sigkill_then_resume_equals_uninterrupted(reference, tmp_path, after_sha
 
 
 def test_sigint_stops_cleanly_and_says_how_to_resume(reference, tmp_path):
+    """The run is held after its first structure (SYNTH_TEST_HOLD) until the interrupt comes."""
     out = tmp_path / "i.h5"
     parts = tmp_path / "i.h5.parts"
+    hold = tmp_path / "hold"
+    hold.touch()
     cmd = [*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES, "--workers", "1",
            "--no-progress", "--cache", str(tmp_path / "cache")]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "SYNTH_TEST_HOLD": str(hold)})
     assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) or proc.poll() is not None)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
-    if proc.returncode == 0:
-        pytest.skip("the run finished before the interrupt arrived")
-    assert proc.returncode == 130 and "Traceback" not in err
-    if "are complete" in err:  # the interrupt came while the ranking was printed
-        assert digest(out) == digest(reference)
-        return
-    assert "--resume" in err
-    ResultsReader(out)
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert "--resume" in err and "after 1 of 3 structures" in err
+    r = ResultsReader(out)
+    assert not r.attrs["complete"] and len(r.names) == 1
     assert subprocess.run([*cmd, "--resume"], capture_output=True, timeout=600).returncode == 0
     assert digest(out) == digest(reference)
 

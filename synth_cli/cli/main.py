@@ -69,9 +69,9 @@ def main(argv=None) -> int:
         return 2
     except click.exceptions.Exit as exc:
         return exc.exit_code
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:  # also SIGTERM/SIGHUP inside `synth run` (128 + signal)
         click.echo("synth: interrupted", err=True)
-        return 130
+        return 128 + getattr(exc, "signum", 2)
     return 0
 
 

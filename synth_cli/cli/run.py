@@ -8,6 +8,8 @@ import click
 
 from ..errors import ConfigError
 
+EXIT_FAILED = 1  # the run finished, but some structures `failed` (not `infeasible`)
+
 
 def _names(value: str | None):
     if not value:
@@ -39,8 +41,8 @@ def run(task, output, workers, scheduler, seed, resume, overwrite, structure_nam
         no_progress):
     """Run the combined structural and dimensional synthesis of TASK."""
     from ..pipeline.run import Interrupted, RunOptions, run as run_synthesis
+    from ..pipeline.signals import exit_status, stop_on_signals
     from ..progress import bar_factory
-    from .show import ranking_table
 
     if workers is not None and workers < 1:
         raise ConfigError(f"--workers: must be at least 1, got {workers}")
@@ -50,20 +52,33 @@ def run(task, output, workers, scheduler, seed, resume, overwrite, structure_nam
                          resume=resume, overwrite=overwrite,
                          structures=_names(structure_names),
                          cache=Path(cache) if cache else None, progress=not no_progress)
-    try:
-        summary = run_synthesis(task, options, progress_factory=bar_factory(not no_progress))
-    except Interrupted as exc:
-        click.echo(f"synth: {exc}", err=True)
-        raise SystemExit(130)
-    try:
-        click.echo(ranking_table([(r.name, r.status.value, r.objective, r.message)
-                                  for r in summary.ranking]))
-        counts = summary.counts()
-        click.echo(f"\n{len(summary.ranking)} structures: {counts['ok']} ok, "
-                   f"{counts['infeasible']} infeasible, {counts['failed']} failed; "
-                   f"{summary.computed} computed, {summary.skipped} already done; "
-                   f"{summary.wall_s:.1f} s. Results: {summary.output}")
-    except KeyboardInterrupt:
-        click.echo(f"synth: interrupted after the run finished; the results in "
-                   f"{summary.output} are complete", err=True)
-        raise SystemExit(130) from None
+    with stop_on_signals():  # SIGTERM and SIGHUP stop the run like Ctrl-C
+        try:
+            summary = run_synthesis(task, options,
+                                    progress_factory=bar_factory(not no_progress))
+        except Interrupted as exc:
+            click.echo(f"synth: {exc}", err=True)
+            raise SystemExit(128 + exc.signum) from None
+        try:
+            _report(summary)
+        except KeyboardInterrupt as exc:
+            click.echo(f"synth: interrupted after the run finished; the results in "
+                       f"{summary.output} are complete", err=True)
+            raise SystemExit(exit_status(exc)) from None
+    failed = summary.counts()["failed"]
+    if failed:  # after the results and the summary: scripts and cluster jobs notice
+        click.echo(f"synth: {failed} of {len(summary.ranking)} structures failed (see their "
+                   f"messages in the ranking); exit status {EXIT_FAILED}", err=True)
+        raise SystemExit(EXIT_FAILED)
+
+
+def _report(summary) -> None:
+    from .show import ranking_table
+
+    click.echo(ranking_table([(r.name, r.status.value, r.objective, r.message)
+                              for r in summary.ranking]))
+    counts = summary.counts()
+    click.echo(f"\n{len(summary.ranking)} structures: {counts['ok']} ok, "
+               f"{counts['infeasible']} infeasible, {counts['failed']} failed; "
+               f"{summary.computed} computed, {summary.skipped} already done; "
+               f"{summary.wall_s:.1f} s. Results: {summary.output}")

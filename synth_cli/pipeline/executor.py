@@ -46,6 +46,36 @@ def _single_thread_env() -> None:
         os.environ.setdefault(var, "1")
 
 
+def _worker_init(parent: int) -> None:
+    """In each pool worker: one BLAS thread, and end with the run even when it is SIGKILLed
+    (Linux: the kernel sends SIGKILL to the worker when its parent dies)."""
+    _single_thread_env()
+    try:
+        import ctypes
+        import signal
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:  # the parent died before prctl took effect
+        os._exit(1)
+
+
+def stop_pool(pool: cf.ProcessPoolExecutor, grace_s: float = 5.0) -> None:
+    """End a pool now: running jobs are abandoned, every worker process is ended and reaped."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join(grace_s)
+        if p.is_alive():
+            p.kill()
+            p.join(grace_s)
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
 class InlineExecutor:
     """Runs jobs one after the other in this process (`--workers 1`)."""
 
@@ -80,10 +110,11 @@ class ProcessExecutor:
         self.workers = workers
         _single_thread_env()
         self._ctx = multiprocessing.get_context("spawn")
+        self._live: cf.ProcessPoolExecutor | None = None
 
     def _pool(self, workers: int):
         return cf.ProcessPoolExecutor(workers, mp_context=self._ctx,
-                                      initializer=_single_thread_env)
+                                      initializer=_worker_init, initargs=(os.getpid(),))
 
     def run(self, jobs: list[Job]) -> Iterator[Outcome]:
         with tempfile.TemporaryDirectory(prefix="synth-jobs-") as folder:
@@ -91,13 +122,13 @@ class ProcessExecutor:
 
     def _batch(self, jobs: list[Job], workers: int, folder: Path, attempts: dict, done: dict):
         """Run jobs on one pool until all finish or the pool breaks; returns crashed keys."""
-        pool = self._pool(workers)
+        pool = self._live = self._pool(workers)
         futures = {}
-        for job in jobs:
-            attempts[job.key] += 1
-            futures[pool.submit(_tracked, (str(folder), job.fn, job.arg, job.key))] = job.key
         broken = False
         try:
+            for job in jobs:
+                attempts[job.key] += 1
+                futures[pool.submit(_tracked, (str(folder), job.fn, job.arg, job.key))] = job.key
             for fut in cf.as_completed(futures):
                 key = futures[fut]
                 try:
@@ -109,8 +140,12 @@ class ProcessExecutor:
                     done[key] = Outcome(key, error=f"{type(exc).__name__}: {exc}",
                                         attempts=attempts[key])
                 yield done[key]
+        except BaseException:  # interrupted (or closed early): do not wait for running jobs
+            stop_pool(pool)
+            raise
         finally:
             pool.shutdown(wait=not broken, cancel_futures=True)
+            self._live = None
         crashed = {p.read_text() for p in folder.glob("*.running")} if broken else set()
         for p in folder.glob("*.running"):
             p.unlink(missing_ok=True)
@@ -147,7 +182,10 @@ class ProcessExecutor:
             pending = [j for j in pending if j.key not in done and j.key not in crashed]
 
     def close(self) -> None:
-        pass
+        """End the pool of an unfinished run (its generator may be suspended at a yield)."""
+        if self._live is not None:
+            stop_pool(self._live)
+            self._live = None
 
 
 def connect_dask(address: str, timeout_s: float = 10.0):
@@ -183,6 +221,7 @@ def connect_dask(address: str, timeout_s: float = 10.0):
 class DaskExecutor:
     def __init__(self, address: str, timeout_s: float = 10.0):
         self.client = connect_dask(address, timeout_s)
+        self._pending: set = set()  # submitted, result not yet taken: cancelled on close
 
     def run(self, jobs: list[Job]) -> Iterator[Outcome]:
         from distributed import as_completed
@@ -192,6 +231,7 @@ class DaskExecutor:
         attempts = {job.key: 1 for job in jobs}
         futures = [self.client.submit(job.fn, job.arg, key=f"synth-{job.key}-1", pure=False)
                    for job in jobs]
+        self._pending.update(futures)
         keymap = {f.key: job.key for f, job in zip(futures, jobs)}
         queue = as_completed(futures)
         for fut in queue:
@@ -200,7 +240,7 @@ class DaskExecutor:
                 value = fut.result()
             except Exception as exc:  # noqa: BLE001
                 if not isinstance(exc, KilledWorker):
-                    fut.release()
+                    self._done(fut)
                     yield Outcome(key, error=f"{type(exc).__name__}: {exc}",
                                   attempts=attempts[key])
                     continue
@@ -209,18 +249,34 @@ class DaskExecutor:
                     job = by_key[key]
                     new = self.client.submit(job.fn, job.arg, key=f"synth-{key}-{attempts[key]}",
                                              pure=False)
+                    self._pending.add(new)
                     keymap[new.key] = key
                     queue.add(new)
                 else:
                     yield Outcome(key, error="Dask worker died twice while running it",
                                   attempts=attempts[key])
-                fut.release()
+                self._done(fut)
                 continue
-            fut.release()
+            self._done(fut)
             yield Outcome(key, value, attempts=attempts[key])
 
+    def _done(self, fut) -> None:
+        self._pending.discard(fut)
+        fut.release()
+
     def close(self) -> None:
+        """Cancel this run's unfinished structures on the cluster, then disconnect."""
+        if self.client is None:
+            return
+        if self._pending:
+            try:
+                self.client.cancel(list(self._pending), force=True)
+            except Exception as exc:  # noqa: BLE001 - the cluster may be gone already
+                log.warning("could not cancel the unfinished structures on the cluster: %s",
+                            exc)
+        self._pending.clear()
         self.client.close()
+        self.client = None
 
 
 def make_executor(workers: int | None, scheduler: str | None):

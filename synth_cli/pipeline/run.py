@@ -10,6 +10,7 @@ import dataclasses
 import hashlib
 import json
 import logging
+import signal
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,9 +19,11 @@ from typing import Callable
 
 from ..errors import ConfigError
 from ..results import ResultsWriter, Status, StructureResult
-from ..results.writer import RunHeader
+from ..results.lock import OutputLock
+from ..results.writer import RunHeader, check_output_folder
 from .executor import Job, make_executor
 from .job import task_catalogs
+from .signals import hold_for_tests, signal_name, signal_number
 
 log = logging.getLogger(__name__)
 
@@ -66,12 +69,14 @@ class RunSummary:
 
 
 class Interrupted(Exception):
-    """Ctrl-C during a run; the results so far are on disk."""
+    """Ctrl-C, SIGTERM or SIGHUP during a run; the results so far are on disk."""
 
-    def __init__(self, output: Path, done: int, total: int):
-        super().__init__(f"interrupted after {done} of {total} structures; results so far are "
-                         f"in {output}. Resume with the same command and --resume")
+    def __init__(self, output: Path, done: int, total: int, signum: int = signal.SIGINT):
+        why = "" if signum == signal.SIGINT else f" by {signal_name(signum)}"
+        super().__init__(f"interrupted{why} after {done} of {total} structures; results so far "
+                         f"are in {output}. Resume with the same command and --resume")
         self.output = output
+        self.signum = int(signum)
 
 
 def _file_sha(path) -> str | None:
@@ -161,9 +166,20 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
                        task_sha256=hashlib.sha256(text.encode()).hexdigest(),
                        trajectory=trajectory_arrays(traj), gravity=task.gravity_m_s2,
                        structures=names)
+    check_output_folder(options.output)
+    with OutputLock(options.output):  # one writer per results file, before anything is touched
+        return _run_locked(options, header, names, task_path, seed, job, progress_factory, start)
+
+
+def _run_locked(options: RunOptions, header: RunHeader, names, task_path: Path, seed: int, job,
+                progress_factory, start: float) -> RunSummary:
     executor = make_executor(options.workers, options.scheduler)
-    writer = ResultsWriter(options.output, header, resume=options.resume,
-                           overwrite=options.overwrite)
+    try:
+        writer = ResultsWriter(options.output, header, resume=options.resume,
+                               overwrite=options.overwrite)
+    except BaseException:
+        executor.close()
+        raise
     done = writer.done()
     todo = [n for n in names if n not in done]
     raw_text = task_path.read_text()
@@ -190,10 +206,14 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
             computed += 1
             if bar is not None:
                 bar.update(1)
+            if computed == 1:
+                hold_for_tests()
         writer.finalize()
-    except KeyboardInterrupt:  # also while the final file is written: --resume completes it
+    except KeyboardInterrupt as exc:  # also SIGTERM, SIGHUP and while the final file is written
+        executor.close()  # no worker outlives the run, whatever it was doing
         writer.rebuild(complete=False)
-        raise Interrupted(options.output, len(writer.done()), len(names)) from None
+        raise Interrupted(options.output, len(writer.done()), len(names),
+                          signal_number(exc)) from None
     finally:
         if watcher is not None:
             watcher.stop()

@@ -68,6 +68,16 @@ def _check_identity(path: Path, attrs, header: RunHeader) -> None:
                           f"task file and --seed, or use --overwrite")
 
 
+def check_output_folder(path) -> None:
+    """ConfigError unless the folder of the results file `path` exists and is writable."""
+    path = Path(path)
+    folder = path.parent
+    if not folder.is_dir():
+        raise ConfigError(f"{path}: output folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ConfigError(f"{path}: output folder {folder} is not writable")
+
+
 class ResultsWriter:
     def __init__(self, path, header: RunHeader, *, resume: bool = False,
                  overwrite: bool = False, min_rebuild_interval_s: float = 2.0):
@@ -78,11 +88,7 @@ class ResultsWriter:
         self._last_rebuild = 0.0
         self._rebuild_cost = 0.0
         self.results: dict[str, StructureResult] = {}
-        folder = self.path.parent
-        if not folder.is_dir():
-            raise ConfigError(f"{self.path}: output folder {folder} does not exist")
-        if not os.access(folder, os.W_OK):
-            raise ConfigError(f"{self.path}: output folder {folder} is not writable")
+        check_output_folder(self.path)
         exists = self.path.exists() or self.parts.exists()
         if exists and not (resume or overwrite):
             raise ConfigError(f"{self.path} exists; use --resume to complete it or --overwrite "

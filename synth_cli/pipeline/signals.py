@@ -1,0 +1,77 @@
+"""SIGTERM and SIGHUP stop a run like Ctrl-C.
+
+Batch schedulers (SLURM at the time limit), `kill` and a closed terminal send these. Inside
+`stop_on_signals()` each of them raises `Stopped`, a KeyboardInterrupt, in the main thread, so
+the code that keeps the finished structures on Ctrl-C handles them too; the exit status is
+128 + the signal number (143 for SIGTERM, 129 for SIGHUP, 130 for SIGINT). Only the first such
+signal interrupts; later ones arrive while the run is stopping and are ignored.
+
+Test hook: with `SYNTH_TEST_HOLD=PATH` in the environment a run waits after its first finished
+structure until PATH is removed or a signal arrives (at most 10 minutes), so tests can
+interrupt a run that would otherwise finish first.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import time
+
+SIGNALS = (signal.SIGTERM, signal.SIGHUP)
+HOLD_ENV = "SYNTH_TEST_HOLD"
+
+
+class Stopped(KeyboardInterrupt):
+    """A stop signal other than SIGINT arrived."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = int(signum)
+
+
+def signal_number(exc: BaseException) -> int:
+    """The signal behind an interrupt: SIGINT for a plain KeyboardInterrupt."""
+    return getattr(exc, "signum", int(signal.SIGINT))
+
+
+def exit_status(exc: BaseException) -> int:
+    return 128 + signal_number(exc)
+
+
+def signal_name(signum: int) -> str:
+    return signal.Signals(signum).name
+
+
+@contextlib.contextmanager
+def stop_on_signals():
+    """Within: SIGTERM and SIGHUP raise `Stopped` (once). Restores the old handlers."""
+    fired = []
+
+    def handler(signum, frame):
+        if fired:
+            return
+        fired.append(signum)
+        raise Stopped(signum)
+
+    old = {}
+    for s in SIGNALS:
+        try:
+            old[s] = signal.signal(s, handler)
+        except ValueError:  # not the main thread: leave the defaults
+            pass
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def hold_for_tests() -> None:
+    """The `SYNTH_TEST_HOLD` hook (see the module text); does nothing without it."""
+    path = os.environ.get(HOLD_ENV)
+    if not path:
+        return
+    deadline = time.monotonic() + 600.0
+    while os.path.exists(path) and time.monotonic() < deadline:
+        time.sleep(0.02)

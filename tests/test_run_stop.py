@@ -16,7 +16,15 @@ from synth_cli.cli.main import main
 from synth_cli.errors import ConfigError
 from synth_cli.results import ResultsReader, Status, StructureResult
 from synth_cli.results.lock import OutputLock
-from test_pipeline import NAMES, SYNTH, TASK, _wait_for, _worker_pids, digest, reference  # noqa: F401
+from test_pipeline import NAMES, SYNTH, TASK, _wait_for, _worker_pids, digest, run
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """One uninterrupted in-process run, as in test_pipeline."""
+    tmp = tmp_path_factory.mktemp("ref")
+    assert run(tmp, "ref.h5", "--workers", "1") == 0
+    return tmp / "ref.h5"
 
 
 def _gone(pid: int) -> bool:
@@ -117,8 +125,7 @@ def test_lock_from_another_host_is_refused_with_its_holder(tmp_path):
         assert json.loads(lock.read_text())["pid"] == os.getpid()
 
 
-def test_failed_structures_give_exit_status_1_after_the_results(reference, tmp_path,
-                                                                monkeypatch, capsys):
+def test_failed_structures_give_exit_status_1_after_the_results(tmp_path, monkeypatch, capsys):
     from synth_cli.pipeline import run as run_module
 
     real = run_module.default_job()

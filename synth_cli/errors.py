@@ -25,6 +25,10 @@ class CacheError(SynthError, OSError):
     """A cache entry or results file is unreadable or inconsistent."""
 
 
+class WriteError(SynthError, OSError):
+    """A results file or shard could not be written (a full disk, an I/O error)."""
+
+
 class CacheWarning(UserWarning):
     """A cache entry was unusable (damaged, foreign, incomplete) and has been rebuilt."""
 

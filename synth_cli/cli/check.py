@@ -14,11 +14,14 @@ def check(task, structure_names):
     from ..pipeline.job import task_catalogs
     from ..pipeline.run import select_structures
     from ..task import build_trajectory, load_task
+    from ..task.memory import check_memory, parallel_jobs
     from .run import _names
 
     t = load_task(task)
     cat = task_catalogs(t)
     structures = select_structures(t, _names(structure_names))
+    check_memory(t, max(len(s.joints) for s in structures), len(structures),
+                 parallel_jobs(None, None, len(structures)))
     traj = build_trajectory(t)
     click.echo(f"{task}: ok\n"
                f"  task {t.name}: {t.dof.value}, {traj.n} samples over {traj.t_s[-1]:.3f} s, "

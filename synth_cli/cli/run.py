@@ -9,6 +9,7 @@ import click
 from ..errors import ConfigError
 
 EXIT_FAILED = 1  # the run finished, but some structures `failed` (not `infeasible`)
+EXIT_WRITE = 74  # the results could not be written, e.g. a full disk (sysexits EX_IOERR)
 
 
 def _names(value: str | None):
@@ -40,7 +41,7 @@ def _names(value: str | None):
 def run(task, output, workers, scheduler, seed, resume, overwrite, structure_names, cache,
         no_progress):
     """Run the combined structural and dimensional synthesis of TASK."""
-    from ..pipeline.run import Interrupted, RunOptions, run as run_synthesis
+    from ..pipeline.run import Interrupted, RunOptions, WriteFailed, run as run_synthesis
     from ..pipeline.signals import exit_status, stop_on_signals
     from ..progress import bar_factory
 
@@ -59,6 +60,9 @@ def run(task, output, workers, scheduler, seed, resume, overwrite, structure_nam
         except Interrupted as exc:
             click.echo(f"synth: {exc}", err=True)
             raise SystemExit(128 + exc.signum) from None
+        except WriteFailed as exc:
+            click.echo(f"synth: error: {exc}", err=True)
+            raise SystemExit(EXIT_WRITE) from None
         try:
             _report(summary)
         except KeyboardInterrupt as exc:

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Callable
 
 
-from ..errors import ConfigError
+from ..errors import ConfigError, SynthError, WriteError
 from ..results import ResultsWriter, Status, StructureResult
 from ..results.lock import OutputLock
 from ..results.writer import RunHeader, check_output_folder
@@ -77,6 +77,15 @@ class Interrupted(Exception):
                          f"are in {output}. Resume with the same command and --resume")
         self.output = output
         self.signum = int(signum)
+
+
+class WriteFailed(SynthError):
+    """The results could not be written (a full disk); the finished shards are kept."""
+
+    def __init__(self, reason: WriteError, output: Path, parts: Path, kept: int):
+        super().__init__(f"{reason}; {kept} finished structures are kept in {parts}. Free some "
+                         f"space, then resume with the same command and --resume")
+        self.output = output
 
 
 def _file_sha(path) -> str | None:
@@ -152,6 +161,7 @@ class _StageWatcher:
 def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult] | None = None,
         progress_factory=None) -> RunSummary:
     from ..task import build_trajectory, load_task
+    from ..task.memory import check_memory, parallel_jobs
 
     start = time.monotonic()
     task_path = Path(task_path)
@@ -160,6 +170,8 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
     seed = task.seed if options.seed is None else options.seed
     structures = select_structures(task, options.structures)
     names = tuple(s.name for s in structures)
+    check_memory(task, max(len(s.joints) for s in structures), len(structures),
+                 parallel_jobs(options.workers, options.scheduler, len(structures)))
     traj = build_trajectory(task)
     text = normalized_task_text(task)
     header = RunHeader(seed=seed, task_text=text,
@@ -209,9 +221,15 @@ def _run_locked(options: RunOptions, header: RunHeader, names, task_path: Path, 
             if computed == 1:
                 hold_for_tests()
         writer.finalize()
+    except WriteError as exc:  # a full disk: stop, keep the shards, no temporary file
+        executor.close()
+        raise WriteFailed(exc, options.output, writer.parts, len(writer.shards())) from None
     except KeyboardInterrupt as exc:  # also SIGTERM, SIGHUP and while the final file is written
         executor.close()  # no worker outlives the run, whatever it was doing
-        writer.rebuild(complete=False)
+        try:
+            writer.rebuild(complete=False)
+        except WriteError as write_exc:
+            log.warning("%s; the finished structures are kept in %s", write_exc, writer.parts)
         raise Interrupted(options.output, len(writer.done()), len(names),
                           signal_number(exc)) from None
     finally:

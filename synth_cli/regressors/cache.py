@@ -12,11 +12,15 @@ Default folder: `$SYNTH_CACHE_DIR/regressors`, else `$XDG_CACHE_HOME/synth/regre
 `~/.cache/synth/regressors`. The folder is bounded (default 2 GiB, `$SYNTH_CACHE_MAX_BYTES`):
 after a store that takes it over the bound, the least recently used entries are removed until
 it is below 80 % of it (a hit counts as a use).
+
+A store that fails (a full or read-only cache disk) does not fail the computation: the stack
+is returned, one warning says so, and this process stores no further stacks in that folder.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import logging
 import os
 import tempfile
@@ -124,23 +128,25 @@ class RegressorCache:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             self._remove_stale(path.parent)
+            # built in memory: HDF5 never writes to the disk itself (a write failing inside
+            # HDF5, e.g. on a full disk, damages its state up to a segmentation fault)
             fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{stack.key[:16]}.",
                                        suffix=".tmp")
-            os.close(fd)
             try:
-                self._write(Path(tmp), stack)
-                fd = os.open(tmp, os.O_RDONLY)
-                try:
-                    os.fsync(fd)
-                finally:
-                    os.close(fd)
+                with os.fdopen(fd, "wb") as f:
+                    buffer = io.BytesIO()
+                    self._write(buffer, stack)
+                    f.write(buffer.getbuffer())
+                    f.flush()
+                    os.fsync(f.fileno())
                 os.replace(tmp, path)
             finally:
                 if os.path.exists(tmp):
                     os.unlink(tmp)
         except OSError as exc:
+            reason = exc.strerror or str(exc)
             raise CacheError(f"regressor cache {self.directory}: cannot write entry "
-                             f"{stack.key[:16]} ({exc})") from None
+                             f"{stack.key[:16]} ({reason})") from None
         self._evict(keep=path)
         return path
 
@@ -170,9 +176,9 @@ class RegressorCache:
                 pass
 
     @staticmethod
-    def _write(tmp: Path, stack: RegressorStack) -> None:
+    def _write(buffer, stack: RegressorStack) -> None:
         arrays = _stack_arrays(stack)
-        with h5py.File(tmp, "w") as f:
+        with h5py.File(buffer, "w") as f:
             f.attrs["format"] = FORMAT
             f.attrs["key"] = stack.key
             f.attrs["synth_version"] = __version__
@@ -200,6 +206,9 @@ class RegressorCache:
                 pass
 
 
+_UNWRITABLE: set[Path] = set()  # cache folders a store failed in (warned once per process)
+
+
 def _resolve(cache) -> RegressorCache | None:
     if cache is False:
         return None
@@ -222,5 +231,10 @@ def regressor_stack(chain, rho, q, qd, qdd, gravity, t=None, *, cache=None,
     if hit is not None:
         return hit
     stack = compute_stack(chain, rho, q, qd, qdd, gravity, t, wrenches)
-    store.store(stack)
+    if store.directory not in _UNWRITABLE:
+        try:
+            store.store(stack)
+        except CacheError as exc:  # a full cache disk must not fail the run
+            _UNWRITABLE.add(store.directory)
+            log.warning("%s; going on without storing regressor stacks in this process", exc)
     return stack

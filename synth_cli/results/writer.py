@@ -10,6 +10,8 @@ folder is removed. `--resume` reads both and skips every finished structure.
 
 from __future__ import annotations
 
+import errno
+import io
 import logging
 import os
 import shutil
@@ -21,7 +23,7 @@ import h5py
 import numpy as np
 
 from .. import __version__
-from ..errors import CacheError, ConfigError
+from ..errors import CacheError, ConfigError, WriteError
 from . import layout as L
 from .pareto import global_front, write_global
 from .record import StructureResult
@@ -68,6 +70,68 @@ def _check_identity(path: Path, attrs, header: RunHeader) -> None:
                           f"task file and --seed, or use --overwrite")
 
 
+def _free_bytes(folder: Path) -> int | None:
+    try:
+        st = os.statvfs(folder)
+    except (OSError, AttributeError):
+        return None
+    return st.f_bavail * st.f_frsize
+
+
+def _reason(exc: BaseException) -> str:
+    """One line for a failed write; h5py reports a full disk as OSError or RuntimeError."""
+    text = str(exc)
+    if getattr(exc, "errno", None) == errno.ENOSPC or "errno = 28" in text \
+            or "No space left" in text:
+        return "No space left on device"
+    if getattr(exc, "errno", None) == errno.EDQUOT or "errno = 122" in text:
+        return "Disk quota exceeded"
+    first = text.splitlines()[0] if text else type(exc).__name__
+    return (getattr(exc, "strerror", None) or first)[:300]
+
+
+def _size(b: float) -> str:
+    return f"{b / 1e3:.0f} kB" if b < 1e6 else f"{b / 1e6:.1f} MB"
+
+
+def write_atomically(target: Path, write, need_bytes: int = 0) -> None:
+    """write(buffer) builds an HDF5 file in memory (h5py on a BytesIO); its bytes go to a
+    temporary file beside `target`, which then replaces it. HDF5 itself never writes to the
+    disk: a full disk fails a plain write (HDF5 leaves its library state damaged, up to a
+    segmentation fault, when a write fails inside it). Any failure leaves no temporary file; a
+    failed write becomes one WriteError line. need_bytes (a lower bound) is checked first."""
+    free = _free_bytes(target.parent)
+    if free is not None and need_bytes > free:
+        raise WriteError(f"{target}: cannot write: No space left on device (needs at least "
+                         f"{_size(need_bytes)}, {_size(free)} free)")
+    tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+    try:
+        buffer = io.BytesIO()
+        write(buffer)
+        with open(tmp, "wb") as f:
+            f.write(buffer.getbuffer())
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        if isinstance(exc, WriteError):
+            raise
+        raise WriteError(f"{target}: cannot write: {_reason(exc)}") from None
+    except BaseException:  # Ctrl-C, SIGTERM: the previous file stays, no debris
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def _array_bytes(r: StructureResult) -> int:
+    """The numbers of a result (a lower bound of its size on disk)."""
+    total = 0
+    for value in vars(r).values():
+        values = value.values() if isinstance(value, dict) else (value,)
+        total += sum(v.nbytes for v in values if isinstance(v, np.ndarray))
+    return total
+
+
 def check_output_folder(path) -> None:
     """ConfigError unless the folder of the results file `path` exists and is writable."""
     path = Path(path)
@@ -97,7 +161,10 @@ class ResultsWriter:
             shutil.rmtree(self.parts, ignore_errors=True)
         elif resume:
             self._load_existing()
-        self.parts.mkdir(exist_ok=True)
+        try:
+            self.parts.mkdir(exist_ok=True)
+        except OSError as exc:
+            raise WriteError(f"{self.parts}: cannot create: {_reason(exc)}") from None
 
     # -- resume --------------------------------------------------------------------------
     def _load_existing(self) -> None:
@@ -135,16 +202,15 @@ class ResultsWriter:
         return self.parts / f"{name}.h5"
 
     def _write_shard(self, r: StructureResult) -> None:
-        target = self._shard_path(r.name)
-        tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-        with h5py.File(tmp, "w") as f:
-            f.attrs["format"] = L.FORMAT
-            f.attrs["format_version"] = L.FORMAT_VERSION
-            f.attrs["task_sha256"] = self.header.task_sha256
-            f.attrs["seed"] = int(self.header.seed)
-            f.attrs["name"] = r.name
-            L.write_structure(f.create_group("structure"), r)
-        os.replace(tmp, target)
+        def write(buffer):
+            with h5py.File(buffer, "w") as f:
+                f.attrs["format"] = L.FORMAT
+                f.attrs["format_version"] = L.FORMAT_VERSION
+                f.attrs["task_sha256"] = self.header.task_sha256
+                f.attrs["seed"] = int(self.header.seed)
+                f.attrs["name"] = r.name
+                L.write_structure(f.create_group("structure"), r)
+        write_atomically(self._shard_path(r.name), write, _array_bytes(r))
 
     def add(self, r: StructureResult) -> None:
         self._write_shard(r)
@@ -156,20 +222,24 @@ class ResultsWriter:
     def ranking(self) -> list[StructureResult]:
         return sorted(self.results.values(), key=lambda r: r.sort_key)
 
+    def shards(self) -> list[Path]:
+        return sorted(self.parts.glob("*.h5")) if self.parts.is_dir() else []
+
     def rebuild(self, complete: bool) -> None:
         start = time.monotonic()
-        tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp")
-        try:
-            self._write_file(tmp, complete)
-        except BaseException:  # Ctrl-C or a full disk: the previous file stays, no debris
-            tmp.unlink(missing_ok=True)
-            raise
-        os.replace(tmp, self.path)
+        need = 0  # about the shards' size: they hold the same structures
+        for shard in self.shards():
+            try:
+                need += shard.stat().st_size
+            except OSError:
+                pass
+        write_atomically(self.path, lambda buffer: self._write_file(buffer, complete),
+                         int(0.9 * need))
         self._last_rebuild = time.monotonic()
         self._rebuild_cost = self._last_rebuild - start
 
-    def _write_file(self, tmp: Path, complete: bool) -> None:
-        with h5py.File(tmp, "w") as f:
+    def _write_file(self, buffer, complete: bool) -> None:
+        with h5py.File(buffer, "w") as f:
             _write_header(f, self.header, complete)
             group = f.create_group(L.STRUCTURES)
             for name in sorted(self.results):

@@ -194,19 +194,26 @@ def test_full_regressor_cache_disk_warns_once_and_goes_on(tmp_path, monkeypatch,
 
 
 def test_full_cache_tmpfs_run_goes_on(reference, tmp_path):
+    """Regressor and compiled-code caches on a full disk: one warning each, the same results
+    (the compiled functions run on CasADi's virtual machine instead: rounding may differ)."""
     fs = tmp_path / "cachefs"
     _mount_tmpfs(fs, "64k")
     try:
         (fs / "filler").write_bytes(b"\0" * 60_000)
         out = tmp_path / "c.h5"
         done = subprocess.run([*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES,
-                               "--workers", "1", "--no-progress", "--cache", str(fs)],
-                              capture_output=True, text=True, timeout=600)
+                               "--workers", "1", "--no-progress", "--cache", str(fs / "reg")],
+                              capture_output=True, text=True, timeout=600,
+                              env={**os.environ, "SYNTH_CACHE_DIR": str(fs)})
         assert done.returncode == 0, done.stderr
         assert done.stderr.count("going on without storing regressor stacks") == 1, done.stderr
+        assert done.stderr.count("going on with CasADi's virtual machine") == 1, done.stderr
         assert "Traceback" not in done.stderr
-        assert digest(out) == digest(reference)
     finally:
         subprocess.run(["umount", "-l", str(fs)], capture_output=True)
         shutil.rmtree(fs, ignore_errors=True)
-    assert ResultsReader(out).attrs["complete"]
+    got, ref = ResultsReader(out), ResultsReader(reference)
+    assert got.attrs["complete"]
+    assert [(n, s) for n, s, _ in got.ranking] == [(n, s) for n, s, _ in ref.ranking]
+    np.testing.assert_allclose([o for *_, o in got.ranking], [o for *_, o in ref.ranking],
+                               rtol=1e-6)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import logging
 import os
 import platform
 import shutil
@@ -31,6 +32,7 @@ from .. import __version__
 from ..errors import SolveError
 from .codecache import CodeCache, default_dir
 
+log = logging.getLogger(__name__)
 CFLAGS = ("-O3", "-march=native", "-fPIC", "-shared")
 # for functions evaluated a few times per build (regressor stacks of one candidate): gcc -O0
 # compiles 2-3x faster and the few evaluations stay in the milliseconds
@@ -148,7 +150,8 @@ class TrajectoryFunction:
         sx_out = [sx_out] if not isinstance(sx_out, (list, tuple)) else list(sx_out)
         self.f = ca.Function(f"{f.name()}_T", sx_in, [ca.densify(o.T) for o in sx_out],
                              self.in_names, self.out_names)
-        self._lib = _load(self.f, CFLAGS if optimize else CFLAGS_QUICK) if _compiler() else None
+        self._lib = _load_or_vm(self.f, CFLAGS if optimize else CFLAGS_QUICK) \
+            if _compiler() else None
         self._maps: dict[int, ca.Function] = {}
 
     @property
@@ -297,6 +300,26 @@ def _load(f: ca.Function, cflags=CFLAGS):
     lib.synth_loop.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p,
                                ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]
     return lib
+
+
+_NO_CODE_CACHE: set[Path] = set()  # cache folders a build failed in (warned once per process)
+
+
+def _load_or_vm(f: ca.Function, cflags):
+    """The compiled library, or None (CasADi's virtual machine, slower, same values) when the
+    code cannot be built or stored there, e.g. on a full cache disk: one warning per process
+    and folder, and the run goes on."""
+    folder = cache_dir()
+    if folder in _NO_CODE_CACHE:
+        return None
+    try:
+        return _load(f, cflags)
+    except (OSError, SolveError) as exc:  # CacheError is an OSError
+        _NO_CODE_CACHE.add(folder)
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        log.warning("compiled-code cache %s: cannot build %s (%s); going on with CasADi's "
+                    "virtual machine in this process", folder, f.name(), reason[:300])
+        return None
 
 
 def compiled(f: ca.Function, threads: int | None = None,

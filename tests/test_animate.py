@@ -180,6 +180,22 @@ def test_bad_input_is_one_line_and_writes_nothing(results, tmp_path, capsys, mon
              tmp_path, "ffmpeg")
 
 
+def test_full_disk_is_one_line_and_leaves_nothing(results, tmp_path, capsys, monkeypatch):
+    import errno
+
+    import synth_cli.animation.encode as encode
+
+    def full(tmp, frames, fps):
+        for _ in frames:
+            pass
+        tmp.write_bytes(b"partial")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(encode, "_gif", full)
+    _refused(capsys, ["animate", str(results), "S3RRP1", "-o", str(tmp_path / "r.gif"),
+                      "--frames", "3"], tmp_path, "No space left on device")
+
+
 def test_interrupted_writing_leaves_nothing(results, tmp_path):
     class Bar:
         seen = 0

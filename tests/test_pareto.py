@@ -211,3 +211,17 @@ def test_single_objective_run_stores_no_front(tmp_path, capsys):
     assert main(["show", str(out), "--pareto"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("synth: error:") and "Pareto" in err[0]
+
+
+def test_a_changed_front_fails_the_checksum(multi, tmp_path):
+    import shutil
+
+    from synth_cli.errors import CacheError
+
+    path = tmp_path / "copy.h5"
+    shutil.copy(multi[1], path)
+    name = ResultsReader(path).names[0]
+    with h5py.File(path, "r+") as f:
+        f[f"structures/{name}/pareto/objectives"][0, 1] += 1.0
+    with pytest.raises(CacheError, match="checksum"):
+        ResultsReader(path).structure(name)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import SolveError
+from ..errors import CacheError, SolveError
 
 
 def _gif(tmp: Path, frames, fps: int) -> int:
@@ -72,6 +72,9 @@ def write_frames(out, frames, fps: int) -> int:
     try:
         n = (_gif if out.suffix.lower() == ".gif" else _mp4)(tmp, frames, fps)
         os.replace(tmp, out)
+    except OSError as exc:  # a full disk, a vanished folder: one line, no debris
+        tmp.unlink(missing_ok=True)
+        raise CacheError(f"{out}: cannot write the animation ({exc.strerror or exc})") from None
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

@@ -327,3 +327,33 @@ def test_killed_worker_costs_nothing(reference, tmp_path):
     assert digest(out) == digest(reference)
     attempts = [ResultsReader(out).structure(n).attempts for n in NAMES.split(",")]
     assert max(attempts) == 2, attempts
+
+
+@pytest.mark.slow
+def test_sigterm_with_a_dask_scheduler_cancels_and_resumes(reference, tmp_path, dask_cluster):
+    """SIGTERM while a --scheduler run is held: exit 143 with the resume hint, none of its
+    structures left on the cluster, --resume completes the file."""
+    distributed = pytest.importorskip("distributed")
+    out = tmp_path / "dt.h5"
+    hold = tmp_path / "hold"
+    hold.touch()
+    cmd = [*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES, "--scheduler",
+           dask_cluster, "--no-progress", "--cache", str(tmp_path / "cache")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "SYNTH_TEST_HOLD": str(hold)})
+    parts = tmp_path / "dt.h5.parts"
+    assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) and out.exists()
+                     or proc.poll() is not None)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143 and "--resume" in err and "Traceback" not in err, err
+    with distributed.Client(dask_cluster, timeout="10s") as client:
+        def synth_tasks():
+            return client.run_on_scheduler(
+                lambda dask_scheduler: [str(k) for k in dask_scheduler.tasks
+                                        if str(k).startswith("synth-")])
+        assert _wait_for(lambda: not synth_tasks(), 30), synth_tasks()
+    hold.unlink()
+    resumed = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert digest(out) == digest(reference)

@@ -93,7 +93,7 @@ def _no_debris(folder):
     return [p.name for p in folder.rglob(".*.tmp")]
 
 
-@pytest.mark.parametrize("where", ["rebuild", "shard"])
+@pytest.mark.parametrize("where", ["rebuild", pytest.param("shard", marks=pytest.mark.slow)])
 def test_full_disk_while_writing_results(reference, tmp_path, monkeypatch, capsys, where):
     from synth_cli.results import writer as writer_module
 

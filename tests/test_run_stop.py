@@ -63,6 +63,9 @@ def test_second_run_on_the_same_output_is_refused(reference, tmp_path, capsys):
             assert err.count("\n") == 1 and f"process {proc.pid} on host" in err, err
             assert sorted(p.name for p in out.with_name("c.h5.parts").iterdir()) == parts
             assert out.read_bytes() == before
+        # readers do not take the lock: they see the complete, shorter file of the run
+        assert main(["show", str(out), "--format", "json"]) == 0
+        assert len(json.loads(capsys.readouterr().out)) == 1
     finally:
         hold.unlink()
         _, err = proc.communicate(timeout=300)

@@ -83,8 +83,8 @@ class WriteFailed(SynthError):
     """The results could not be written (a full disk); the finished shards are kept."""
 
     def __init__(self, reason: WriteError, output: Path, parts: Path, kept: int):
-        super().__init__(f"{reason}; {kept} finished structures are kept in {parts}. Free some "
-                         f"space, then resume with the same command and --resume")
+        super().__init__(f"{reason}; the finished structures ({kept}) are kept in {parts}. "
+                         f"Free some space, then resume with the same command and --resume")
         self.output = output
 
 
@@ -200,14 +200,17 @@ def _run_locked(options: RunOptions, header: RunHeader, names, task_path: Path, 
         if progress_factory else None
     status_dir = None
     if bar is not None:
-        status_dir = writer.parts / ".status"
-        status_dir.mkdir(exist_ok=True)
+        try:  # the stages in the progress bar are a convenience (a full disk: none)
+            (writer.parts / ".status").mkdir(exist_ok=True)
+            status_dir = writer.parts / ".status"
+        except OSError:
+            pass
     jobs = [Job(n, job, JobSpec(task_text=raw_text, task_path=str(task_path.resolve()),
                                 structure=n, seed=seed,
                                 cache=str(options.cache) if options.cache else None,
                                 status_dir=str(status_dir) if status_dir else None))
             for n in todo]
-    watcher = _StageWatcher(bar, status_dir) if bar is not None else None
+    watcher = _StageWatcher(bar, status_dir) if status_dir is not None else None
     computed = 0
     try:
         for outcome in executor.run(jobs):

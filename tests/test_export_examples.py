@@ -45,6 +45,46 @@ def check_tool_frame_on_the_trajectory(path):
                                    err_msg=s.name)
 
 
+def check_geometry(path):
+    """Pinocchio's collision and visual models of the URDF: one cylinder per tube (its ends at
+    O_i and O_{i+1}, the end-effector origin for the last link) and two per joint (motor and
+    transmission, centred on the joint origin, along the joint axis), with the stored sizes;
+    positions at q = 0 as in the inertia model."""
+    for r, s, text in _robots(path):
+        model = pin.buildModelFromXML(text)
+        data = model.createData()
+        n = model.nq
+        tubes = np.flatnonzero(np.isfinite(s.tubes["outer_diameter_m"]))
+        for kind in (pin.GeometryType.COLLISION, pin.GeometryType.VISUAL):
+            geom = pin.buildGeomFromUrdfString(model, text, kind)
+            assert geom.ngeoms == len(tubes) + 2 * n, s.name
+            q = np.zeros(n)   # bodies are placed at q = 0 (a prismatic joint's far end moves)
+            pin.framesForwardKinematics(model, data, q)
+            gdata = geom.createData()
+            pin.updateGeometryPlacements(model, data, geom, gdata, q)
+            ends = [data.oMi[j].translation for j in range(1, n + 1)]
+            ends.append(data.oMf[model.getFrameId("ee")].translation)
+            by_link = {}
+            for obj, place in zip(geom.geometryObjects, gdata.oMg):
+                by_link.setdefault(obj.parentJoint, []).append((obj.geometry, place))
+            for i in range(n):
+                # body i: the tube of link i (if any, written first), joint i+1's drive
+                bodies = by_link[i][1:] if i - 1 in tubes else by_link[i]
+                axis = (data.oMi[i + 1].rotation[:, 2])
+                for part, (cyl, place) in zip(("motor", "transmission"), bodies[:2]):
+                    assert cyl.radius == pytest.approx(s.drives[f"{part}_diameter_m"][i] / 2)
+                    assert 2 * cyl.halfLength == pytest.approx(s.drives[f"{part}_length_m"][i])
+                    np.testing.assert_allclose(place.translation, ends[i], atol=1e-9)
+                    assert abs(place.rotation[:, 2] @ axis) == pytest.approx(1.0)
+            for i in tubes:
+                cyl, place = by_link[i + 1][0]
+                half = cyl.halfLength * place.rotation[:, 2]
+                got = sorted([tuple(place.translation - half), tuple(place.translation + half)])
+                want = sorted([tuple(ends[i]), tuple(ends[i + 1])])
+                np.testing.assert_allclose(got, want, atol=1e-9, err_msg=s.name)
+                assert cyl.radius == pytest.approx(s.tubes["outer_diameter_m"][i] / 2)
+
+
 def check_mujoco_inverse_dynamics(path, n_samples=9):
     for r, s, text in _robots(path):
         model = mujoco.MjModel.from_xml_string(text)          # the file as written
@@ -72,6 +112,11 @@ def test_tool_frame_on_the_trajectory(example_results, task):
 
 
 @pytest.mark.parametrize("task", TASKS)
+def test_urdf_geometry_is_the_stored_tubes_and_housings(example_results, task):
+    check_geometry(example_results(task))
+
+
+@pytest.mark.parametrize("task", TASKS)
 def test_mujoco_loads_the_urdf_and_reproduces_the_torques(example_results, task):
     check_mujoco_inverse_dynamics(example_results(task))
 
@@ -91,5 +136,6 @@ def test_every_structure_of_the_examples_exports_right(tmp_path, monkeypatch, ta
         monkeypatch.setitem(example_runs.SMALL, "solver", solver)
     path = example_runs.run_example(task, tmp_path, structures)
     check_tool_frame_on_the_trajectory(path)
+    check_geometry(path)
     check_mujoco_inverse_dynamics(path)
     parts(lambda _: path, task)

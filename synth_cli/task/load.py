@@ -11,6 +11,7 @@ from ..chain import parse_angle
 from ..dof import TaskDoF
 from ..errors import ConfigError, did_you_mean
 from ..yamlsafe import load_yaml
+from .environment import parse_bodies, parse_environment
 from .schema import (BaseRegion, Catalogs, Conditioning, CsvSamples, DriveTrain, Hessian,
                      JointLimits, LinkLengths, ObjectiveWeights, Payload, Profile,
                      SolverSettings, Task, Waypoints)
@@ -110,7 +111,7 @@ def load_task(path: str | Path) -> Task:
 
 _TOP = ("name", "dof", "trajectory", "n_samples", "gravity_m_s2", "payload", "tool_offset_m",
         "base", "link_lengths", "joint_limits", "conditioning", "objective", "solver", "seed",
-        "catalogs", "drivetrain")
+        "catalogs", "drivetrain", "environment", "bodies")
 
 
 def parse_task(raw, path: Path) -> Task:
@@ -170,6 +171,9 @@ def parse_task(raw, path: Path) -> Task:
         "population": lambda v, k: r.integer(v, k, 4),
         "generations": lambda v, k: r.integer(v, k, 1),
         "stall_generations": lambda v, k: r.integer(v, k, 1)})
+    if "environment" in raw:
+        kw["environment"] = parse_environment(r, raw["environment"])
+    kw["bodies"] = parse_bodies(r, raw.get("bodies", {}))
     return Task(name=raw["name"].strip(), dof=dof, trajectory=trajectory, source=path.resolve(),
                 **kw)
 

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..bodies.shapes import BodySettings, Environment
 from ..dof import TaskDoF
 
 Vec3 = tuple[float, float, float]
@@ -159,4 +160,6 @@ class Task:
     seed: int = 0
     catalogs: Catalogs = field(default_factory=Catalogs)
     drivetrain: DriveTrain = field(default_factory=DriveTrain)
+    environment: Environment = field(default_factory=Environment)
+    bodies: BodySettings = field(default_factory=BodySettings)
     source: Path | None = None

@@ -204,6 +204,11 @@ def read_csv(task: Task, spec: CsvSamples) -> Trajectory:
 
 
 def build_trajectory(task: Task) -> Trajectory:
+    """The sampled trajectory; checked against the task's environment (ConfigError)."""
+    from .environment import check_trajectory
     if isinstance(task.trajectory, CsvSamples):
-        return read_csv(task, task.trajectory)
-    return sample_waypoints(task, task.trajectory)
+        traj = read_csv(task, task.trajectory)
+    else:
+        traj = sample_waypoints(task, task.trajectory)
+    check_trajectory(task, traj)
+    return traj

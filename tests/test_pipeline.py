@@ -80,7 +80,9 @@ def test_results_file_layout_and_kinematics(reference):
         chain, rho = chain_of(s)
         model = build_model(chain)
         _, t_ee = compiled(model.fk)(s.q, rho)
-        np.testing.assert_allclose(t_ee[:, :3, 3], r.trajectory["position"], atol=1e-8)
+        # 2T1R: x, y are task coordinates; z is free (self-collision avoidance may stack the
+        # links at different heights, moving the tool plane)
+        np.testing.assert_allclose(t_ee[:, :2, 3], r.trajectory["position"][:, :2], atol=1e-8)
         # the task's twist (vx, vy, wz of 2T1R) from J(q) qd
         twist = np.einsum("kij,kj->ki", compiled(model.jacobian)(s.q, rho), s.qd)
         ref = np.hstack([r.trajectory["velocity"], r.trajectory["angular_velocity"]])

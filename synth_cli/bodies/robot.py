@@ -201,12 +201,22 @@ class Clearances:
         return self.labels[k], int(s), float(self.values[s, k])
 
 
+_FK_MAPS: dict = {}
+
+
 def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
     """World frames (S, n + 1, 4, 4) and end-effector frames (S, 4, 4) at joint positions
-    q (S, n) from a `ChainModel`."""
+    q (S, n) from a `ChainModel`; rho (n_rho,) for all or (S, n_rho), one per sample."""
     q = np.atleast_2d(np.asarray(q, float))
     s, n = q.shape
-    fr, ee = model.fk.map(s)(q.T, np.asarray(rho, float))
+    rho = np.asarray(rho, float)
+    key = (id(model.fk), s)
+    fk = _FK_MAPS.get(key)
+    if fk is None or fk[0] is not model.fk:
+        if len(_FK_MAPS) > 64:
+            _FK_MAPS.clear()
+        fk = _FK_MAPS[key] = (model.fk, model.fk.map(s))
+    fr, ee = fk[1](q.T, rho.T if rho.ndim == 2 else rho)
     fr = np.asarray(fr).reshape(4, s, n + 1, 4).transpose(1, 2, 0, 3)
     ee = np.asarray(ee).reshape(4, s, 4).transpose(1, 0, 2)
     return fr, ee

@@ -16,6 +16,7 @@ from .result import TrajectoryCheck
 
 POSE_TOLERANCE = 1e-8  # m and rad, along the whole trajectory
 MAX_STEP = 0.3  # largest Newton step per joint (rad or m)
+CLEARANCE_TOLERANCE = 1e-6  # m: the exact check accepts clearances this much below the safety
 
 
 class BatchKinematics:
@@ -218,5 +219,13 @@ def check_trajectory(problem, kin: BatchKinematics, rho, q, qd, js, sign: int,
                   f"{problem.task.conditioning.max_condition:g} between keypoints")
     elif jump.max() > 1e-6:
         reason = "the joint trajectory jumps between inverse-kinematics branches"
+    clearances = problem.clearances(q + shift, rho) if problem.checks_clearance else None
+    worst = clearances.worst() if clearances is not None else None
+    safety = problem.environment.safety_distance_m
+    if not reason and worst is not None and worst[2] < safety - CLEARANCE_TOLERANCE:
+        (body, other), k, value = worst
+        what = "penetrates" if value < 0 else "comes within"
+        reason = (f"{body} {what} {other} at t = {traj.t_s[k]:.3f} s (clearance "
+                  f"{value * 1000:.1f} mm, safety distance {safety * 1000:.1f} mm)")
     return TrajectoryCheck(float(e_pos.max()), float(e_rot.max()), float(cond.max()),
-                           float(margin), not reason, reason)
+                           float(margin), not reason, reason, clearances)

@@ -25,6 +25,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
+from ..bodies import RobotBodies
 from ..chain import Placement, is_joint_marker
 from ..dof import TaskDoF
 from ..errors import ConfigError
@@ -32,6 +33,7 @@ from ..structures import Structure
 from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
+from .clearance import keypoint_clearance
 from .nominal import NominalLinks, nominal_delta
 from .toolframe import UP, heading_axis, tool_placement
 
@@ -105,6 +107,8 @@ class Loop2Problem:
         self.length_m = task.conditioning.characteristic_length_m
         self.row_scale = np.array([1 / self.length_m] * self.n_trans + [1.0] * (self.n
                                                                             - self.n_trans))
+        self.bodies = RobotBodies(self.chain, task.bodies, task.payload.com_m)
+        self.environment = task.environment
         self.kp = select_keypoints(traj, task.solver.keypoints)
         self.m = len(self.kp.index)
         self.mu_min = mu_bound(CONDITION_MARGIN * task.conditioning.max_condition, self.n)
@@ -264,6 +268,67 @@ class Loop2Problem:
                 "terms": ca.Function("kp_terms", ins, [ca.sumsqr(tau_model), ca.sumsqr(qd),
                                                        ci])}
 
+    # -- clearance block (bodies and environment, kinematics/clearance.py) -----------------
+    # Its own per-keypoint function of z = [rho, c, block] (only rho and q enter), mapped over
+    # the keypoints; its rows follow all other constraints of g, its Jacobian and Hessian parts
+    # are scattered like the keypoint functions' above.
+    @cached_property
+    def _clearance_local(self) -> dict[str, ca.Function] | None:
+        """g_c (>= 0), its Jacobian in z and the triangle of lam . g_c's Hessian, or None
+        when nothing is checked."""
+        n, nr = self.n, self.chain.n_rho
+        rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
+        frames, t_ee = self.model.fk(blk[:n], rc[:nr])
+        g = keypoint_clearance(self.bodies, self.environment, frames, t_ee)
+        if g.numel() == 0:
+            return None
+        z, lam = ca.vertcat(rc, blk), ca.SX.sym("lam", g.numel())
+        return {"g": ca.Function("kp_clear_g", [rc, blk], [g]),
+                "jac": ca.Function("kp_clear_jac", [rc, blk], [g, ca.jacobian(g, z)]),
+                "hess": ca.Function("kp_clear_hess", [rc, blk, lam],
+                                    [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])}
+
+    @property
+    def checks_clearance(self) -> bool:
+        """Anything to check: self-collision pairs or a non-empty environment."""
+        return bool(self.bodies.self_pairs) or (not self.environment.empty
+                                                and len(self.bodies.bodies) > 0)
+
+    def clearances(self, q: np.ndarray, rho: np.ndarray):
+        """Exact `Clearances` of every checked pair at joint positions q (S, n) (the
+        problem's joint coordinates)."""
+        from ..bodies import frames_at
+        a, b = self.bodies.endpoints(*frames_at(self.model, q, rho))
+        return self.bodies.clearances(a, b, self.environment)
+
+    @property
+    def n_clearance(self) -> int:
+        """Clearance constraints per keypoint."""
+        loc = self._clearance_local
+        return 0 if loc is None else loc["g"].numel_out(0)
+
+    def _clearance_block(self, rc, blocks, row0: int):
+        """(g_c (M nc), Jacobian values, rows, cols) of the mapped clearance block, its rows
+        starting at row0 of g; None without clearance constraints."""
+        loc, m = self._clearance_local, self.m
+        if loc is None:
+            return None
+        g_k, jac_k = loc["jac"].map(m, [True, False], [False, False])(rc, blocks)
+        jr, jc = _triplet(loc["jac"].sparsity_out(1))
+        nc = self.n_clearance
+        rows = np.concatenate([row0 + k * nc + jr for k in range(m)])
+        cols = np.concatenate([self._columns(k)[jc] for k in range(m)])
+        return ca.vec(g_k), _nonzeros(jac_k), rows, cols
+
+    def _clearance_hessian(self, rc, blocks, lam_c):
+        """(values, rows, cols) of the clearance block's Hessian triangle; lam_c (M nc)."""
+        loc, m = self._clearance_local, self.m
+        hess_k = loc["hess"].map(m, [True, False, False], [False])(
+            rc, blocks, ca.reshape(lam_c, self.n_clearance, m))
+        hr, hc = _triplet(loc["hess"].sparsity_out(0))
+        return (_nonzeros(hess_k), np.concatenate([self._columns(k)[hr] for k in range(m)]),
+                np.concatenate([self._columns(k)[hc] for k in range(m)]))
+
     def _size(self, rho):
         if not self.length_params:
             return type(rho)(0)
@@ -331,6 +396,10 @@ class Loop2Problem:
         def constraints(gk):  # mapped local g (neq + 2, M) -> the NLP's g
             return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T, lin @ x)
         g = constraints(loc["g"].map(m, shared, [False])(*args))
+        n_base = g.numel()
+        clear = self._clearance_block(rc, blocks, n_base)
+        if clear is not None:
+            g = ca.vertcat(g, clear[0])
         rho_sx = ca.SX.sym("rho", nr)
         size_sx = self._size(rho_sx)
         f0 = self.task.objective.size * size_sx / self.length_m
@@ -354,9 +423,14 @@ class Loop2Problem:
         rows = [self._rows(k)[jr] for k in range(m)] + [m * (neq + 2) + lr]
         cols = [self._columns(k)[jc] for k in range(m)] + [lc]
         values = ca.vertcat(_nonzeros(jac_k), ca.DM(lin.nonzeros()))
+        g_all = constraints(g_k)
+        if clear is not None:
+            values = ca.vertcat(values, clear[1])
+            rows, cols = rows + [clear[2]], cols + [clear[3]]
+            g_all = ca.vertcat(g_all, clear[0])
         jac = _scatter(values, np.concatenate(rows), np.concatenate(cols),
                        g.numel(), self.nx)
-        jac_g = ca.Function("nlp_jac_g", [x, p], [constraints(g_k), jac], ["x", "p"],
+        jac_g = ca.Function("nlp_jac_g", [x, p], [g_all, jac], ["x", "p"],
                             ["g", "jac_g_x"])
 
         s = self.task.solver
@@ -375,8 +449,12 @@ class Loop2Problem:
             h0r, h0c = _triplet(head.sparsity_out(2))
             rows = [self._columns(k)[hr] for k in range(m)] + [h0r]
             cols = [self._columns(k)[hc] for k in range(m)] + [h0c]
-            hess = _scatter(ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0)),
-                            np.concatenate(rows), np.concatenate(cols), self.nx, self.nx)
+            values = ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0))
+            if clear is not None:
+                hv, hcr, hcc = self._clearance_hessian(rc, blocks, lam_g[n_base:])
+                values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
+            hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), self.nx,
+                            self.nx)
             opts["hess_lag"] = ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess],
                                            ["x", "p", "lam_f", "lam_g"],
                                            ["triu_hess_gamma_x_x"])
@@ -384,10 +462,11 @@ class Loop2Problem:
         lbg = np.concatenate([np.zeros(m * neq),
                               np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),
                               np.full(m, self.mu_min), np.full(n * (m - 1), -BRANCH_STEP),
-                              np.tile(-half, m)])
+                              np.tile(-half, m), np.zeros(m * self.n_clearance)])
         ubg = np.concatenate([np.zeros(m * neq), np.full(2 * m, np.inf),
-                              np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m)])
-        assert lbg.size == g.numel() == m * (neq + 2) + n_lin
+                              np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m),
+                              np.full(m * self.n_clearance, np.inf)])
+        assert lbg.size == g.numel() == m * (neq + 2 + self.n_clearance) + n_lin
         spec = {"x": x, "p": p, "f": f, "g": g}
         solver = ca.nlpsol(f"loop2_{self.structure.name}", "ipopt", spec, opts)
         self._spec = (spec, opts)

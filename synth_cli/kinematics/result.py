@@ -75,6 +75,7 @@ class TrajectoryCheck:
     min_joint_margin: float  # smallest distance to a joint limit (rad or m); < 0 is a violation
     ok: bool
     reason: str = ""
+    clearances: object = None  # synth_cli.bodies.Clearances on all samples (None: unchecked)
 
 
 @dataclass(frozen=True, eq=False)

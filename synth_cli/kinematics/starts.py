@@ -4,7 +4,9 @@ A start is a random rho (uniform in its bounds) and a random q at the first keyp
 along the keypoints by Newton continuation (second-order prediction from the previous one),
 with qd, qdd from the Jacobian. Batched over many samples at once. A start is screened when it
 reaches every keypoint, keeps one sign of det J and fits each joint's travel range; screened
-starts are ranked by how far they miss the conditioning and step bounds.
+starts are ranked by how far they miss the conditioning and step bounds. A start whose bodies
+come closer than the safety distance at a keypoint (self-collision, obstacles, floor,
+installation space; exact distances from `synth_cli.bodies`) is not screened.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..bodies import frames_at
 from .ik import BatchKinematics, newton, rates
 from .nlp import BRANCH_STEP, Loop2Problem
 
@@ -105,6 +108,21 @@ def _violation(problem: Loop2Problem, q, qd, qdd, err, det, mu):
     return hard, np.where(np.isfinite(soft), soft, np.inf), sign[:, 0]
 
 
+def _collision(problem: Loop2Problem, rho, q) -> np.ndarray:
+    """Per start: the sum over keypoints and checked pairs of how far the clearance falls
+    short of the safety distance (0: collision-free at every keypoint)."""
+    if not problem.checks_clearance:
+        return np.zeros(q.shape[0])
+    count, m, n = q.shape
+    frames, t_ee = frames_at(problem.model, q.reshape(-1, n), np.repeat(rho, m, axis=0))
+    a, b = problem.bodies.endpoints(frames, t_ee)
+    values = problem.bodies.clearances(a, b, problem.environment).values
+    short = np.maximum(problem.environment.safety_distance_m - values, 0.0)
+    with np.errstate(invalid="ignore"):
+        out = short.reshape(count, m, -1).sum(axis=(1, 2))
+    return np.where(np.isfinite(out), out, np.inf)
+
+
 def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator,
                     count: int) -> tuple[list[Start], int]:
     """Up to `count` screened starts and the number of samples drawn. Sampling goes on in
@@ -118,6 +136,7 @@ def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.
         rho, centre, q, qd, qdd, err, det, mu = _batch(problem, kin, rng, batch)
         drawn += batch
         hard, soft, sign = _violation(problem, q, qd, qdd, err, det, mu)
+        hard = hard + 10 * _collision(problem, rho, q)
         for i in range(batch):
             screened = bool(hard[i] == 0)
             start = Start(rho[i], centre[i], q[i], qd[i], qdd[i], int(sign[i]) or 1, screened,

@@ -1,0 +1,123 @@
+"""The loop-2 NLP's clearance constraints at one keypoint (CasADi SX), from the bodies of
+`synth_cli.bodies` (which owns the exact distances used by the screening and the check).
+
+Every constraint is g >= 0 and smooth almost everywhere (IPOPT needs gradients that do not
+vanish or jump much near the feasible boundary):
+- self-collision pairs: the clamped closed-form segment-segment distance (Ericson 5.1.9 with
+  fmin/fmax and if_else; eps in the denominators guards degenerate and parallel segments),
+  squared and divided by c^2: |d|^2 / c^2 - 1 with c = r1 + r2 + safety. Squared because
+  sqrt is not differentiable at 0; kinks only where the clamping case changes (measure zero).
+- sphere obstacles: the clamped point-segment distance, squared, the same way.
+- box and cylinder obstacles: there is no closed-form segment-box distance. The capsule is
+  covered by COVER_POINTS balls centred on its axis (spacing L / (COVER_POINTS - 1), radius
+  sqrt(r^2 + (spacing / 2)^2), which contain the capsule); each ball's signed distance to
+  the obstacle (its SDF with a smoothed norm outside) must be >= its radius + safety.
+  Conservative by at most the radius increase; the full-trajectory check is exact.
+- floor and the installation space: a capsule lies in a convex set exactly when both end
+  balls do: linear (floor, box) or quadratic (cylinder wall) in the endpoints, exact.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from ..bodies import RobotBodies
+from ..bodies.shapes import Environment, ShapeKind, SpaceKind
+
+COVER_POINTS = 5
+# The NLP asks for this much more than the safety distance at the keypoints, so that the
+# clearance between keypoints (checked exactly on every sample afterwards) rarely falls
+# below the safety distance (without it, 1 of 3 example optima dipped 0.2-10 mm below).
+NLP_MARGIN_M = 0.01
+_EPS = 1e-9
+
+
+def _clamp(x):
+    return ca.fmin(ca.fmax(x, 0), 1)
+
+
+def segment_segment_sq(a1, b1, a2, b2):
+    """Squared distance between segments (SX), Ericson's clamped closest points."""
+    d1, d2, r = b1 - a1, b2 - a2, a1 - a2
+    a, e = ca.dot(d1, d1) + _EPS, ca.dot(d2, d2) + _EPS
+    b, c, f = ca.dot(d1, d2), ca.dot(d1, r), ca.dot(d2, r)
+    denom = a * e - b * b  # > 0 (Cauchy-Schwarz plus eps)
+    s = _clamp((b * f - c * e) / denom)
+    t = (b * s + f) / e
+    tc = _clamp(t)
+    s = ca.if_else(ca.logic_or(t < 0, t > 1), _clamp((tc * b - c) / a), s)
+    w = a1 + s * d1 - a2 - tc * d2
+    return ca.dot(w, w)
+
+
+def point_segment_sq(p, a, b):
+    ab = b - a
+    t = _clamp(ca.dot(p - a, ab) / (ca.dot(ab, ab) + _EPS))
+    w = a + t * ab - p
+    return ca.dot(w, w)
+
+
+def _sdf(ob, p):
+    """Signed distance of point p (SX 3) to a box or cylinder obstacle, smoothed outside."""
+    rot, c = ca.DM(ob.rotation), ca.DM(ob.centre)
+    local = rot.T @ (p - c)
+    if ob.kind is ShapeKind.BOX:
+        q = ca.fabs(local) - ca.DM(np.asarray(ob.size_m) / 2)
+    else:
+        q = ca.vertcat(ca.sqrt(local[0] ** 2 + local[1] ** 2 + _EPS**2) - ob.size_m[0],
+                       ca.fabs(local[2]) - ob.size_m[1] / 2)
+    outside = ca.sqrt(ca.sumsqr(ca.fmax(q, 0)) + 1e-12)
+    return outside + ca.fmin(ca.mmax(q), 0)
+
+
+def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> ca.SX:
+    """All clearance constraints (g >= 0) of one configuration; frames: SX 4 x 4(n+1) (the
+    `ChainModel.fk` output), t_ee: SX 4 x 4."""
+    allf = [frames[:, 4 * k:4 * k + 4] for k in range(frames.shape[1] // 4)] + [t_ee]
+
+    def point(fi, pt):
+        f = allf[fi]
+        return f[:3, :3] @ ca.DM(pt) + f[:3, 3]
+
+    ends = [(point(b.frame_a, b.point_a), point(b.frame_b, b.point_b)) for b in bodies.bodies]
+    r = bodies.radii
+    safety = env.safety_distance_m + NLP_MARGIN_M
+    g = []
+    for i, k in bodies.self_pairs:
+        c = r[i] + r[k] + safety
+        if c > 0:
+            g.append(segment_segment_sq(*ends[i], *ends[k]) / c**2 - 1)
+    for ob in env.obstacles:
+        for i, (a, b) in enumerate(ends):
+            if ob.kind is ShapeKind.SPHERE:
+                c = r[i] + ob.size_m[0] + safety
+                g.append(point_segment_sq(ob.centre, a, b) / c**2 - 1)
+                continue
+            half = ca.sumsqr(b - a) / (2 * (COVER_POINTS - 1)) ** 2
+            rad = ca.sqrt(r[i] ** 2 + half)
+            scale = r[i] + safety + 1e-3
+            for j in range(COVER_POINTS):
+                p = a + (j / (COVER_POINTS - 1)) * (b - a)
+                g.append((_sdf(ob, p) - rad - safety) / scale)
+    for i in bodies.moving:
+        a, b = ends[i]
+        for p in (a, b):
+            if env.floor_z_m is not None:
+                g.append(p[2] - env.floor_z_m - r[i] - safety)
+            sp = env.space
+            if sp is None:
+                continue
+            if sp.kind is SpaceKind.BOX:
+                c, s = np.cos(sp.yaw_rad), np.sin(sp.yaw_rad)
+                rot = ca.DM([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+                local = rot.T @ (p - ca.DM(sp.position_m))
+                half = ca.DM(np.asarray(sp.size_m) / 2 - r[i] - safety)
+                g += [half - local, half + local]
+            else:
+                lo, hi = sp.z_range_m
+                inner = sp.radius_m - r[i] - safety
+                dxy = p[:2] - ca.DM(sp.position_m[:2])
+                g += [1 - ca.sumsqr(dxy) / inner**2, p[2] - lo - r[i] - safety,
+                      hi - r[i] - safety - p[2]]
+    return ca.vertcat(*g) if g else ca.SX(0, 1)

@@ -83,7 +83,8 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
             f"; no start among {drawn} random designs reached every keypoint inside the "
             f"limits")
         return result(ResultStatus.INFEASIBLE, f"IPOPT found no feasible design from "
-                      f"{len(runs)} starts ({why}){screened}", records=records)
+                      f"{len(runs)} starts ({why}){screened}{_collision_note(problem, starts)}",
+                      records=records)
     # symmetric copies (mirror images, base yaw + 2 pi) share all objective values
     distinct: list[tuple[StartRecord, np.ndarray]] = []
     seen: list[np.ndarray] = []
@@ -105,6 +106,22 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         return result(ResultStatus.INFEASIBLE, f"all {len(distinct)} optima fail along the "
                       f"full trajectory: {rejected[0]}", records=records)
     return result(ResultStatus.FEASIBLE, "", candidates, records)
+
+
+def _collision_note(problem: Loop2Problem, starts) -> str:
+    """'; closest: <body> penetrates <other> at t = ... s ...' of the best unscreened start
+    when its bodies collide at a keypoint (empty otherwise)."""
+    if not starts or starts[0].screened or not problem.checks_clearance:
+        return ""
+    st = starts[0]
+    worst = problem.clearances(st.q, st.rho).worst()
+    safety = problem.environment.safety_distance_m
+    if worst is None or worst[2] >= safety:
+        return ""
+    (body, other), k, value = worst
+    return (f"; the least violating start: {body} "
+            f"{'penetrates' if value < 0 else 'comes within'} {other} at t = "
+            f"{problem.kp.t_s[k]:.3f} s (clearance {value * 1000:.1f} mm)")
 
 
 def _candidate(problem: Loop2Problem, kin: BatchKinematics, terms, rec: StartRecord,

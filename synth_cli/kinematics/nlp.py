@@ -107,8 +107,6 @@ class Loop2Problem:
         self.length_m = task.conditioning.characteristic_length_m
         self.row_scale = np.array([1 / self.length_m] * self.n_trans + [1.0] * (self.n
                                                                             - self.n_trans))
-        self.bodies = RobotBodies(self.chain, task.bodies, task.payload.com_m)
-        self.environment = task.environment
         self.kp = select_keypoints(traj, task.solver.keypoints)
         self.m = len(self.kp.index)
         self.mu_min = mu_bound(CONDITION_MARGIN * task.conditioning.max_condition, self.n)
@@ -118,6 +116,8 @@ class Loop2Problem:
                               task.tool_offset_m)
         self.chain = structure.chain(base=base, ee=tool)
         self.model = build_model(self.chain)
+        self.bodies = RobotBodies(self.chain, task.bodies, task.payload.com_m)
+        self.environment = task.environment
         ts = traj.twist[:, self.rows] * self.row_scale
         tr = traj.twist_rate[:, self.rows] * self.row_scale
         self.v_ref = max(float(np.abs(ts).max()), 1e-2)

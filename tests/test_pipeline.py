@@ -359,3 +359,33 @@ def test_sigterm_with_a_dask_scheduler_cancels_and_resumes(reference, tmp_path, 
     resumed = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr
     assert digest(out) == digest(reference)
+
+def test_stored_clearances_with_the_selected_tubes(reference):
+    """Every ok design clears by the safety distance on every sample with its selected tube
+    radii: the stored per-pair minima equal a recomputation from the stored q (exact
+    distances) and Coal finds no pair closer than the safety distance."""
+    from synth_cli.bodies import BodySettings, RobotBodies, frames_at
+    from tests.test_bodies_coal import capsule, coal_distance
+    pytest.importorskip("coal")
+    r = ResultsReader(reference)
+    env = json.loads(h5py.File(reference, "r").attrs["environment"])
+    safety = env["environment"]["safety_distance_m"]
+    for name in [n for n, s, _ in r.ranking if s == Status.OK.value]:
+        s = r.structure(name)
+        assert s.bodies and len(s.clearance_pairs) == len(s.clearance_min_m)
+        chain, rho = chain_of(s)
+        bodies = RobotBodies(chain, BodySettings(**env["bodies"]))
+        assert bodies.names == [b["name"] for b in s.bodies]
+        radii = np.array([b["radius_m"] for b in s.bodies])
+        a, b = bodies.endpoints(*frames_at(build_model(chain), s.q, rho))
+        cl = bodies.clearances(a, b, None, radii=radii)
+        assert cl.labels == s.clearance_pairs
+        np.testing.assert_allclose(cl.minimum(), s.clearance_min_m, atol=1e-9)
+        assert s.clearance_min_m.min() >= safety - 1e-6
+        idx = {n: i for i, n in enumerate(bodies.names)}
+        for k in range(0, s.q.shape[0], 9):
+            for p, o in s.clearance_pairs:
+                i, j = idx[p], idx[o]
+                d = coal_distance(*capsule(a[k, i], b[k, i], radii[i]),
+                                  *capsule(a[k, j], b[k, j], radii[j]))
+                assert d >= safety - 1e-6

@@ -201,6 +201,40 @@ class Clearances:
         return self.labels[k], int(s), float(self.values[s, k])
 
 
+@dataclass(frozen=True)
+class RadiusBudget:
+    """For one checked pair: the largest radius sum (body's radius plus other's, other None
+    for the environment) that keeps the safety distance on every sample of the trajectory:
+    the smallest axis distance over the samples minus the safety distance."""
+
+    body: str
+    other: str | None
+    max_radius_sum_m: float
+
+
+def radius_budgets(bodies: RobotBodies, clearances: Clearances,
+                   safety_m: float) -> tuple[RadiusBudget, ...]:
+    """Budgets of every pair in `clearances` (computed with `bodies.radii`)."""
+    radius = dict(zip(bodies.names, bodies.radii))
+    out = []
+    for (body, other), low in zip(clearances.labels, clearances.minimum()):
+        partner = other if other in radius else None
+        total = radius[body] + (radius[partner] if partner else 0.0)
+        out.append(RadiusBudget(body, partner, float(low + total - safety_m)))
+    return tuple(out)
+
+
+def with_radii(clearances: Clearances, bodies: RobotBodies,
+               radii: dict[str, float]) -> Clearances:
+    """The same clearances with other radii for some bodies (distances between the axes do
+    not depend on the radii)."""
+    old = dict(zip(bodies.names, bodies.radii))
+    new = dict(old, **radii)
+    shift = np.array([old[b] - new[b] + (old[o] - new[o] if o in old else 0.0)
+                      for b, o in clearances.labels])
+    return Clearances(clearances.labels, clearances.values + shift)
+
+
 _FK_MAPS: dict = {}
 
 
@@ -222,4 +256,5 @@ def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
     return fr, ee
 
 
-__all__ = ["Body", "BodyKind", "Clearances", "RobotBodies", "frames_at"]
+__all__ = ["Body", "BodyKind", "Clearances", "RadiusBudget", "RobotBodies", "frames_at",
+           "radius_budgets", "with_radii"]

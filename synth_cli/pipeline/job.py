@@ -82,6 +82,8 @@ def _margins(design, n: int) -> dict[str, np.ndarray]:
     """constraint value/limit - 1 per (kind, joint) -> margins[kind][joint] = 1 - used/limit."""
     out: dict[str, np.ndarray] = {}
     for name, value in design.constraints:
+        if name.startswith("clearance:"):
+            continue  # per pair, stored as the clearance of the final design
         m = re.fullmatch(r"(.*?)(\d+)", name)
         kind, index = (m.group(1), int(m.group(2)) - 1) if m else (name, 0)
         out.setdefault(kind, np.full(n, np.nan))[index] = -value
@@ -155,6 +157,7 @@ def run_structure(spec) -> StructureResult:
 
 def _run(spec) -> StructureResult:
     from ..kinematics import NominalLinks, synthesize
+    from .bodies import candidate_budgets, final_bodies
     from ..regressors import regressor_stack
     from ..selection import SelectionSettings, design_problem, select_drivetrain
     from ..structures import get_structure
@@ -207,11 +210,13 @@ def _run(spec) -> StructureResult:
         for cand in kin.candidates:
             stack = timed("regressors", regressor_stack, cand.chain, cand.rho_vector, cand.q,
                           cand.qd, cand.qdd, gravity, cand.t_s, cache=cache)
+            budgets, radii = candidate_budgets(task, cand)
             design = timed("loop3", select_drivetrain, stack, catalogs, payload, rng_sel,
-                           settings)
+                           settings, budgets=budgets, radii=radii)
             if design.feasible and (round_best is None or
                                     _score(design) < _score(round_best.design)):
-                problem = design_problem(stack, catalogs, payload, settings)
+                problem = design_problem(stack, catalogs, payload, settings, budgets=budgets,
+                                         radii=radii)
                 round_best = _Best(cand, stack, problem, design)
         if round_best is None:
             if best is None:
@@ -228,7 +233,16 @@ def _run(spec) -> StructureResult:
             break
         selection = new_selection
         links = _nominal_links(round_best.design.best, round_best.problem.space, NominalLinks)
-    return _result(structure, best, timings, rounds, payload)
+    result = _result(structure, best, timings, rounds, payload)
+    bodies = final_bodies(task, best.candidate, best.problem.space, best.design.best.genome)
+    result.bodies, result.clearance_pairs = bodies["bodies"], tuple(map(tuple, bodies["pairs"]))
+    result.clearance_min_m, result.clearance_sample = bodies["min_m"], bodies["sample"]
+    if not bodies["ok"]:  # loop 3's radius rows make this unreachable; never report it ok
+        (body, other), k, value = bodies["worst"]
+        result.status = Status.INFEASIBLE
+        result.message = (f"final design: {body} comes within {other} at t = "
+                          f"{best.candidate.t_s[k]:.3f} s (clearance {value * 1000:.1f} mm)")
+    return result
 
 
 def _result(structure, best: _Best, timings, rounds, payload) -> StructureResult:

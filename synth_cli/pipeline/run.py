@@ -105,6 +105,13 @@ def normalized_task_text(task) -> str:
     return json.dumps(data, sort_keys=True, indent=1, default=lambda o: getattr(o, "value", str(o)))
 
 
+def environment_json(task) -> str:
+    """The root attribute `environment`: the task's environment and bodies sections."""
+    return json.dumps({"environment": dataclasses.asdict(task.environment),
+                       "bodies": dataclasses.asdict(task.bodies)}, sort_keys=True,
+                      default=lambda o: getattr(o, "value", str(o)))
+
+
 def trajectory_arrays(traj) -> dict:
     """The names of `trajectory/` in the results file."""
     return {"t": traj.t_s, "position": traj.position_m, "rotation": traj.rotation,
@@ -177,7 +184,7 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
     header = RunHeader(seed=seed, task_text=text,
                        task_sha256=hashlib.sha256(text.encode()).hexdigest(),
                        trajectory=trajectory_arrays(traj), gravity=task.gravity_m_s2,
-                       structures=names)
+                       structures=names, environment=environment_json(task))
     check_output_folder(options.output)
     with OutputLock(options.output):  # one writer per results file, before anything is touched
         return _run_locked(options, header, names, task_path, seed, job, progress_factory, start)

@@ -36,7 +36,11 @@ _ARRAYS = {  # dataset path inside a structure group -> StructureResult attribut
     "design/delta": "delta",
     "design/rotor_inertia": "rotor_inertia_kgm2",
     "dynamics/tau": "tau",
+    "clearance/min": "clearance_min_m",
+    "clearance/sample": "clearance_sample",
 }
+BODIES = "bodies"  # structure attribute (JSON list) and root attribute ENVIRONMENT (JSON)
+ENVIRONMENT = "environment"
 # tables of one group each: prefix in the checksum -> (group path, StructureResult attribute)
 _TABLES = {"margins": ("margins", "margins"), "limits": ("design/limits", "limits"),
            "tubes": ("design/tubes", "tubes"), "drives": ("design/drives", "drives"),
@@ -68,6 +72,9 @@ def checksum(result: StructureResult) -> str:
             h.update(np.ascontiguousarray(table[key], dtype=np.float64).tobytes())
     if result.material:
         h.update(f"material/{result.material}".encode())
+    if result.bodies:  # runs before bodies existed keep their checksums
+        h.update(json.dumps([result.bodies, [list(p) for p in result.clearance_pairs]],
+                            sort_keys=True).encode())
     if result.pareto is not None:  # only multi-objective runs: other checksums unchanged
         for part in front_digest(result.pareto):
             h.update(PARETO.encode())
@@ -103,6 +110,10 @@ def write_structure(group: h5py.Group, r: StructureResult) -> None:
         group.require_group("design/tubes").attrs["material"] = r.material
     if r.pareto is not None:
         write_front(group.create_group(PARETO), r.pareto)
+    if r.bodies:
+        group.attrs[BODIES] = json.dumps(r.bodies)
+    if "clearance/min" in group:
+        group["clearance/min"].attrs["pairs"] = json.dumps([list(p) for p in r.clearance_pairs])
     group.attrs["sha256"] = checksum(r)
 
 
@@ -132,6 +143,11 @@ def read_structure(group: h5py.Group, name: str) -> StructureResult:
         r.material = str(group["design/tubes"].attrs.get("material", ""))
     if PARETO in group:
         r.pareto = read_front(group[PARETO])
+    if BODIES in a:
+        r.bodies = json.loads(a[BODIES])
+    if "clearance/min" in group:
+        r.clearance_pairs = tuple(tuple(p) for p in
+                                  json.loads(group["clearance/min"].attrs["pairs"]))
     if a.get("sha256") != checksum(r):
         raise ValueError(f"structure {name}: stored checksum does not match its data")
     return r

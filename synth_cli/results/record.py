@@ -60,6 +60,10 @@ class StructureResult:
     objectives: dict[str, float] = field(default_factory=dict)
     attempts: int = 1
     pareto: ParetoFront | None = None
+    bodies: list = field(default_factory=list)  # [{name, kind, links, radius_m, length_m}]
+    clearance_pairs: tuple[tuple[str, str], ...] = ()  # (body, other) per checked pair
+    clearance_min_m: np.ndarray | None = None  # smallest clearance over the trajectory
+    clearance_sample: np.ndarray | None = None  # the sample where it occurs
     tubes: dict[str, np.ndarray] = field(default_factory=dict)
     material: str = ""
     drives: dict[str, np.ndarray] = field(default_factory=dict)

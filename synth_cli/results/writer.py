@@ -41,6 +41,7 @@ class RunHeader:
     trajectory: dict[str, np.ndarray]
     gravity: np.ndarray
     structures: tuple[str, ...]
+    environment: str = ""  # the task's environment and bodies as JSON (root attribute)
 
 
 def _write_header(f: h5py.File, header: RunHeader, complete: bool) -> None:
@@ -50,6 +51,8 @@ def _write_header(f: h5py.File, header: RunHeader, complete: bool) -> None:
     f.attrs["seed"] = int(header.seed)
     f.attrs["task_sha256"] = header.task_sha256
     f.attrs["complete"] = bool(complete)
+    if header.environment:
+        f.attrs[L.ENVIRONMENT] = header.environment
     f.attrs["structures_requested"] = np.array(header.structures, dtype=object).astype(L.STR) \
         if header.structures else np.array([], dtype=L.STR)
     f.create_dataset(L.TASK, data=header.task_text, dtype=L.STR)

@@ -80,8 +80,10 @@ def _time_weights(t, n_samples):
 class PopulationEvaluator:
     """Precomputes the regressors in the design quantities for one stack and design space."""
 
-    def __init__(self, stack, space: DesignSpace, settings: SelectionSettings):
+    def __init__(self, stack, space: DesignSpace, settings: SelectionSettings,
+                 radius_limits=None):
         self.space, self.settings = space, settings
+        self.radius_limits = radius_limits  # selection/clearance.py, None: no such rows
         self.stress = settings.stress and bool(space.tube_links)
         if self.stress and stack.phi_wrench is None:
             raise ConfigError("stress constraints need a regressor stack with wrenches")
@@ -133,6 +135,8 @@ class PopulationEvaluator:
                 comp = np.stack([f[:, 0], mom[:, 0], mom[:, 1], mom[:, 2]])
                 self.wrench.append(np.ascontiguousarray(comp, dtype=dtype))  # 4 x N x n_cc
         self.names = constraint_names(space, self.stress)
+        if radius_limits is not None:
+            self.names = self.names + radius_limits.names
 
     def __call__(self, X) -> Evaluation:
         X = np.asarray(X, dtype=np.int64)
@@ -193,6 +197,8 @@ class PopulationEvaluator:
                 vm[t] = _von_mises_peak(comp, c, tubes["area"][t], tubes["w_bend"][t],
                                         self.dtype)
             g = np.hstack([g, (vm / limit - 1).T])
+        if self.radius_limits is not None:
+            g = np.hstack([g, self.radius_limits.constraints(tubes["R"])])
         return sp.total_mass(X, drives, tubes), energy, g
 
 

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..chain import JointType
 from ..pareto import nondominated
+from .clearance import radius_limits
 from .evaluate import Evaluation, PopulationEvaluator
 from .exhaustive import exhaustive_search
 from .ga import run_ga
@@ -82,14 +83,17 @@ class DesignProblem:
 
 
 def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | None = None,
-                   extra_delta=None) -> DesignProblem:
-    """The design space and population evaluator of one candidate."""
+                   extra_delta=None, budgets=None, radii=None) -> DesignProblem:
+    """The design space and population evaluator of one candidate; `budgets` (the
+    candidate's `bodies.radius_budgets`, with the nominal `radii` by body name) add the
+    clearance rows of selection/clearance.py."""
     settings = settings or SelectionSettings()
     payload = _payload(payload)
     geometry = link_geometry(stack.chain, stack.rho)
     space = design_space(stack.chain, geometry, catalogs, payload, settings.material,
                          extra_delta)
-    return DesignProblem(space, PopulationEvaluator(stack, space, settings), settings)
+    limits = radius_limits(budgets, radii, space.tube_links) if budgets else None
+    return DesignProblem(space, PopulationEvaluator(stack, space, settings, limits), settings)
 
 
 def _payload(payload) -> Payload:
@@ -102,13 +106,14 @@ def _payload(payload) -> Payload:
 
 def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
                       settings: SelectionSettings | None = None, *, callback=None,
-                      extra_delta=None) -> DesignResult:
+                      extra_delta=None, budgets=None, radii=None) -> DesignResult:
     """Run the loop-3 GA for one kinematic candidate (see the module docstring)."""
     settings = settings or SelectionSettings()
     start = time.perf_counter()
-    problem = design_problem(stack, catalogs, payload, settings, extra_delta)
+    problem = design_problem(stack, catalogs, payload, settings, extra_delta, budgets, radii)
     check = problem if settings.dtype == "float64" else \
-        design_problem(stack, catalogs, payload, replace(settings, dtype="float64"), extra_delta)
+        design_problem(stack, catalogs, payload, replace(settings, dtype="float64"), extra_delta,
+                       budgets, radii)
     upper = problem.space.upper
     res = run_ga(problem.objective_and_violation, upper, rng,
                  population=settings.population, generations=settings.generations,

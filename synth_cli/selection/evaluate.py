@@ -23,6 +23,7 @@ import numpy as np
 
 from ..chain import JointType
 from ..errors import ConfigError
+from .accuracy import AccuracyEvaluator
 from .settings import Objective, SelectionSettings
 from .space import DesignSpace
 
@@ -36,6 +37,7 @@ class Evaluation:
     energy_j: np.ndarray | None
     G: np.ndarray
     names: tuple[str, ...]
+    deflection_m: np.ndarray | None = None   # worst tool-point deviation (accuracy model)
 
     @property
     def cv(self) -> np.ndarray:
@@ -46,7 +48,9 @@ class Evaluation:
         return np.all(self.G <= 0, axis=1)
 
     def objectives(self, objectives) -> np.ndarray:
-        cols = [self.mass_kg if o is Objective.MASS else self.energy_j for o in objectives]
+        by = {Objective.MASS: self.mass_kg, Objective.ENERGY: self.energy_j,
+              Objective.DEFLECTION: self.deflection_m}
+        cols = [by[o] for o in objectives]
         return np.stack(cols, axis=1)
 
 
@@ -134,9 +138,14 @@ class PopulationEvaluator:
                 # axial force, torsion, two bending moments; transverse shear is left out
                 comp = np.stack([f[:, 0], mom[:, 0], mom[:, 1], mom[:, 2]])
                 self.wrench.append(np.ascontiguousarray(comp, dtype=dtype))  # 4 x N x n_cc
+        self.accuracy = None
+        if settings.accuracy is not None or Objective.DEFLECTION in settings.objectives:
+            self.accuracy = AccuracyEvaluator(stack, space, settings, aug)
         self.names = constraint_names(space, self.stress)
         if radius_limits is not None:
             self.names = self.names + radius_limits.names
+        if self.accuracy is not None:
+            self.names = self.names + self.accuracy.names
 
     def __call__(self, X) -> Evaluation:
         X = np.asarray(X, dtype=np.int64)
@@ -150,8 +159,10 @@ class PopulationEvaluator:
         else:
             parts = [self._block(b) for b in blocks]
         energy = np.concatenate([p[1] for p in parts]) if self.need_energy else None
+        deflection = (np.concatenate([p[3] for p in parts]) if self.accuracy is not None
+                      else None)
         return Evaluation(np.concatenate([p[0] for p in parts]), energy,
-                          np.concatenate([p[2] for p in parts]), self.names)
+                          np.concatenate([p[2] for p in parts]), self.names, deflection)
 
     def _quadratic(self, c, jr, a):
         """Sums over row set a (0 moving, 1 rest) of (M c + qdd' jr)^2, per joint (n x P)."""
@@ -199,7 +210,11 @@ class PopulationEvaluator:
             g = np.hstack([g, (vm / limit - 1).T])
         if self.radius_limits is not None:
             g = np.hstack([g, self.radius_limits.constraints(tubes["R"])])
-        return sp.total_mass(X, drives, tubes), energy, g
+        deflection = None
+        if self.accuracy is not None:
+            g_acc, deflection = self.accuracy(X, c, tubes)
+            g = np.hstack([g, g_acc])
+        return sp.total_mass(X, drives, tubes), energy, g, deflection
 
 
 def _von_mises_peak(comp, c, area, w_bend, dtype):

@@ -34,6 +34,7 @@ class Design:
     feasible: bool
     violation: float
     constraints: tuple[tuple[str, float], ...]       # value / limit - 1 (<= 0 holds)
+    deflection_m: float | None = None                # worst tool-point deviation (accuracy)
 
 
 @dataclass(frozen=True)
@@ -78,7 +79,8 @@ class DesignProblem:
                               tuple(trans), tuple(tubes), float(e.mass_kg[k]),
                               None if e.energy_j is None else float(e.energy_j[k]),
                               bool(e.feasible[k]), float(e.cv[k]),
-                              tuple(zip(e.names, (float(v) for v in e.G[k])))))
+                              tuple(zip(e.names, (float(v) for v in e.G[k]))),
+                              None if e.deflection_m is None else float(e.deflection_m[k])))
         return out
 
 

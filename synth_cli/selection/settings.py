@@ -14,6 +14,7 @@ from ..symbolic.inertia import barycentric_to_delta
 class Objective(enum.Enum):
     MASS = "mass"        # total mass of drives and link tubes, kg
     ENERGY = "energy"    # mechanical energy drawn by the motors, J (power-flow direction)
+    DEFLECTION = "deflection"  # worst tool-point deviation along the trajectory, m
 
 
 def parse_objectives(text: str) -> tuple[Objective, ...]:
@@ -55,6 +56,32 @@ class Payload:
 
 
 @dataclass(frozen=True)
+class Accuracy:
+    """Tool-point accuracy limits (None: no limit) and encoder resolutions (docs/drivetrain.md).
+    max_deviation_m bounds the elastic deviation (gears + tubes) at every sample,
+    max_payload_deviation_m its payload-induced part, min_natural_frequency_hz each joint's
+    estimate sqrt(K1 / J_load) / 2 pi."""
+
+    max_deviation_m: float | None = None
+    max_payload_deviation_m: float | None = None
+    min_natural_frequency_hz: float | None = None
+    encoder_revolute_rad: float = 7 / 3600 * np.pi / 180       # 7 arcsec
+    encoder_prismatic_m: float = 10e-6
+
+    def __post_init__(self):
+        for name in ("max_deviation_m", "max_payload_deviation_m", "min_natural_frequency_hz",
+                     "encoder_revolute_rad", "encoder_prismatic_m"):
+            v = getattr(self, name)
+            if v is not None and not (np.isfinite(v) and v > 0):
+                raise ConfigError(f"accuracy: {name} must be positive, got {v!r}")
+
+    @property
+    def constrained(self) -> bool:
+        return any(v is not None for v in (self.max_deviation_m, self.max_payload_deviation_m,
+                                           self.min_natural_frequency_hz))
+
+
+@dataclass(frozen=True)
 class SelectionSettings:
     """Loop 3 settings. The GA is (mu + lambda) with feasibility-first ranking and re-mutation of
     duplicates for one objective, pymoo's NSGA-II for two."""
@@ -71,6 +98,7 @@ class SelectionSettings:
     chunk: int = 64                      # designs per evaluation block (cache-friendly)
     dtype: str = "float64"               # "float32" halves memory traffic (about 1e-7 relative)
     threads: int = 1                     # Python threads splitting a population (BLAS at 1)
+    accuracy: Accuracy | None = None     # tool-point accuracy limits (None: not evaluated)
 
     def __post_init__(self):
         if isinstance(self.objectives, str):

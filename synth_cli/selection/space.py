@@ -49,6 +49,7 @@ class DesignSpace:
     geometry: LinkGeometry
     density_kg_m3: float
     yield_pa: float
+    payload_delta: np.ndarray | None = None   # the payload's share of delta0 (10 n)
 
     @property
     def n_genes(self) -> int:
@@ -215,6 +216,7 @@ def design_space(chain, geometry: LinkGeometry, catalogs: Catalogs, payload: Pay
         rots.append(tube_frame(geometry.tube_end[i]))
     delta0 = np.zeros(10 * n)
     delta0[10 * (n - 1):] = payload.delta_in_frame(geometry.ee_rot, geometry.ee_pos)
+    payload_delta = delta0.copy()
     if extra_delta is not None:
         extra = np.asarray(extra_delta, dtype=float).reshape(-1)
         if extra.size != 10 * n:
@@ -224,4 +226,5 @@ def design_space(chain, geometry: LinkGeometry, catalogs: Catalogs, payload: Pay
                        upper=np.array(upper, dtype=np.int64),
                        A=np.array(cols).T.reshape(10 * n, -1), delta0=delta0,
                        tube_rot=tuple(rots), geometry=geometry,
-                       density_kg_m3=mat.density_kg_m3, yield_pa=mat.yield_strength_pa)
+                       density_kg_m3=mat.density_kg_m3, yield_pa=mat.yield_strength_pa,
+                       payload_delta=payload_delta)

@@ -1,0 +1,123 @@
+"""Loop 3's use of the accuracy model (`synth_cli.stiffness`): constraints and the deflection
+objective for a whole population at once.
+
+Per design the gear curves (T1, T2, K1, K2, K3; a linear drive is (0, 0, k, k, k)), the tube
+section scalars 1 / (E A), 1 / (E I) and the design quantities c go into one batched
+`ToolDeflection.evaluate`; the natural-frequency estimate needs the diagonal of the joint-space
+inertia, M_jj(t) = R(t) c (one more product, only when its limit is set).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..chain import JointType
+from ..errors import ConfigError
+from ..stiffness import ToolDeflection, TubeLoad
+from ..stiffness.kinematics import inertia_regressor
+from .settings import Accuracy
+
+
+def curve_tables(catalogs, types):
+    """Per transmission catalog (gears, linear drives): (5, n_entries) curve parameters."""
+    def gear_row(g):
+        if g.torsion_curve is None:
+            raise ConfigError(f"catalog: gear {g.name!r} has no torsional stiffness (needed by "
+                              f"the accuracy model: torsion_t1..k3 or torsional_rigidity)")
+        return g.torsion_curve
+
+    def drive_row(d):
+        if d.axial_stiffness_n_m is None:
+            raise ConfigError(f"catalog: linear drive {d.name!r} has no axial_stiffness "
+                              f"(needed by the accuracy model)")
+        k = d.axial_stiffness_n_m
+        return (0.0, 0.0, k, k, k)
+
+    gears = np.array([gear_row(g) for g in catalogs.gears]).T \
+        if JointType.R in types else np.zeros((5, 0))
+    drives = np.array([drive_row(d) for d in catalogs.linear_drives]).T \
+        if JointType.P in types else np.zeros((5, 0))
+    return gears, drives
+
+
+def tube_loads(space) -> tuple[TubeLoad, ...]:
+    n = space.n
+    out = []
+    for m, i in enumerate(space.tube_links):
+        own = (n - 1 + 2 * m, n - 1 + 2 * m + 1)
+        out.append(TubeLoad(i, space.tube_rot[m], space.geometry.tube_length(i), own))
+    return tuple(out)
+
+
+class AccuracyEvaluator:
+    """Builds the model once per regressor stack; `__call__` gives the constraint columns and
+    the worst deviation of a population block."""
+
+    def __init__(self, stack, space, settings, aug):
+        self.space, self.accuracy = space, settings.accuracy or Accuracy()
+        if stack.phi_wrench is None:
+            raise ConfigError("the accuracy model needs a regressor stack with wrenches")
+        mat = space.catalogs.tubes.material(settings.material)
+        if mat.youngs_modulus_pa is None or mat.shear_modulus_pa is None:
+            raise ConfigError(f"catalog: material {mat.name!r} needs youngs_modulus and "
+                              f"shear_modulus for the accuracy model")
+        self.youngs = mat.youngs_modulus_pa
+        self.gear_tab, self.drive_tab = curve_tables(space.catalogs, space.types)
+        self.model = ToolDeflection(stack, aug, tube_loads(space), mat.youngs_modulus_pa,
+                                    mat.shear_modulus_pa, space.payload_delta, settings.dtype)
+        acc = self.accuracy
+        self.need_payload = acc.max_payload_deviation_m is not None
+        self.inertia = None
+        if acc.min_natural_frequency_hz is not None:
+            r = inertia_regressor(stack.chain, stack.rho, stack.q) @ aug      # N x n x n_cc
+            self.inertia = np.ascontiguousarray(r.transpose(1, 0, 2), dtype=settings.dtype)
+        names = []
+        if acc.max_deviation_m is not None:
+            names.append("deviation")
+        if self.need_payload:
+            names.append("payload_deviation")
+        if self.inertia is not None:
+            names += [f"natural_frequency{j + 1}" for j in range(space.n)]
+        self.names = tuple(names)
+
+    def curves(self, X) -> list[np.ndarray]:
+        """(t1, t2, k1, k2, k3), each (n, P), of the designs X."""
+        sp = self.space
+        tr = np.asarray(X)[:, 1:2 * sp.n:2].T
+        out = np.empty((5, sp.n, tr.shape[1]))
+        for j, t in enumerate(sp.types):
+            out[:, j] = (self.gear_tab if t is JointType.R else self.drive_tab)[:, tr[j]]
+        return list(out)
+
+    def sections(self, tubes):
+        """(1 / (E A), 1 / (E I)) per tube and design; I = W_bend R."""
+        inertia = tubes["w_bend"] * tubes["R"]
+        return 1 / (self.youngs * tubes["area"]), 1 / (self.youngs * inertia)
+
+    def deflection(self, X, c, tubes, payload=None):
+        inv_ea, inv_ei = self.sections(tubes)
+        return self.model.evaluate(c, self.curves(X), inv_ea, inv_ei,
+                                   payload=self.need_payload if payload is None else payload)
+
+    def __call__(self, X, c, tubes):
+        """-> (G columns (P, k), worst deviation (P,) in m)."""
+        d = self.deflection(X, c, tubes)
+        worst = _worst(d.total)
+        acc, cols = self.accuracy, []
+        if acc.max_deviation_m is not None:
+            cols.append(worst / acc.max_deviation_m - 1)
+        if self.need_payload:
+            cols.append(_worst(d.payload) / acc.max_payload_deviation_m - 1)
+        if self.inertia is not None:
+            k1 = self.curves(X)[2]                                         # n x P
+            j_load = np.stack([(r @ c.astype(r.dtype)).max(axis=0) for r in self.inertia])
+            omega2 = (2 * np.pi * acc.min_natural_frequency_hz) ** 2
+            cols += list(omega2 * j_load.astype(np.float64) / k1 - 1)
+        g = np.stack(cols, axis=1) if cols else np.zeros((c.shape[1], 0))
+        return g, worst
+
+
+def _worst(dx) -> np.ndarray:
+    """max over samples of |dx| (dx: N x 3 x P) -> (P,) float64."""
+    sq = np.einsum("tap,tap->tp", dx, dx)
+    return np.sqrt(sq.max(axis=0).astype(np.float64))

@@ -1,0 +1,23 @@
+"""The three-segment torque-twist curve of a gear (Harmonic Drive's T1, T2, K1, K2, K3).
+
+phi(T) = T / K1 for |T| <= T1, T1 / K1 + (|T| - T1) / K2 up to T2, and T1 / K1 + (T2 - T1) / K2
++ (|T| - T2) / K3 above, odd in T. A single rigidity K is the curve (0, 0, K, K, K). Every
+argument broadcasts, so one call maps the torques of all joints, samples and designs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def gear_twist(tau, t1, t2, k1, k2, k3):
+    """Output twist (rad, or m for a linear drive) under the output torque (force) tau."""
+    a = np.abs(tau)
+    corr = np.maximum(a - t1, 0) * (1 / k1 - 1 / k2) + np.maximum(a - t2, 0) * (1 / k2 - 1 / k3)
+    return tau / k1 - np.copysign(corr, tau)
+
+
+def gear_tangent_stiffness(tau, t1, t2, k1, k2, k3):
+    """d tau / d phi at tau: the slope of the segment |tau| lies on (K1 at |tau| = T1)."""
+    a = np.abs(tau)
+    return np.where(a <= t1, k1, np.where(a <= t2, k2, k3))

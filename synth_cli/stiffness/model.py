@@ -1,0 +1,180 @@
+"""The tool-point deflection of many drive-train designs along one trajectory.
+
+Per sample t and design p (docs/drivetrain.md):
+
+    gears:  dq_j = -phi_j(tau_j),  dx_gear = J_v(q) dq           (phi: `curve.gear_twist`)
+    links:  dx_link = sum_i T_i(t) [ 1/(E A_i) H_ax,i(t) + 1/(E I_i) H_b,i(t) ] c
+
+where tau = Phi_c(t) c are the joint torques (affine in the design quantities c), H_k,i(t) c is
+the tip twist of tube i per unit scalar (its loads come from the joint-wrench regressor: the
+wrench through joint i minus the tube's own load, carried at its tip, plus the tube's own
+distributed load; `beam`), and T_i(t) carries a tip twist (d, theta) to the tool point:
+d + theta x (p_tool - p_tip). Torsion rides on 1/(E I) as 1/(G J) = (E / 2 G) / (E I).
+The payload-induced part is the difference with the payload's share of the loads removed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .beam import distributed_bases, root_shift, tip_bases, tip_compliance
+from .curve import gear_tangent_stiffness, gear_twist
+from .kinematics import trajectory_kinematics
+
+
+@dataclass(frozen=True)
+class TubeLoad:
+    """link: 0-based link carrying the tube (frame link + 1); rot: rows (axis, e1, e2) in the
+    link frame; length in m; own_cols: the columns of c that are this tube's own mass terms."""
+
+    link: int
+    rot: np.ndarray
+    length: float
+    own_cols: tuple[int, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class Deflection:
+    """Tool-point displacements (N, 3, P): gear and link parts, with and without payload."""
+
+    gear: np.ndarray
+    link: np.ndarray
+    gear_payload: np.ndarray | None = None
+    link_payload: np.ndarray | None = None
+    torque: np.ndarray | None = None     # (N, n, P) joint torques used
+
+    @property
+    def total(self) -> np.ndarray:
+        return self.gear + self.link
+
+    @property
+    def payload(self) -> np.ndarray | None:
+        return None if self.gear_payload is None else self.gear_payload + self.link_payload
+
+
+def _skew_rows(r):
+    """(N, 3) -> (N, 3, 3) cross-product matrices."""
+    z = np.zeros(r.shape[0])
+    return np.stack([np.stack([z, -r[:, 2], r[:, 1]], -1), np.stack([r[:, 2], z, -r[:, 0]], -1),
+                     np.stack([-r[:, 1], r[:, 0], z], -1)], 1)
+
+
+class ToolDeflection:
+    """Precomputes everything fixed by one kinematic design: built once per regressor stack.
+
+    stack: the RegressorStack; aug (10 n, n_cc): delta = aug @ c for every design (c's last
+    entry is 1 for the constant part); tubes: TubeLoad per tube; youngs_pa, shear_pa: the tube
+    material; payload_delta (10 n) or None: the payload's share of the constant part.
+    """
+
+    def __init__(self, stack, aug, tubes, youngs_pa, shear_pa, payload_delta=None,
+                 dtype="float64"):
+        self.dtype = np.dtype(dtype)
+        self.n, self.n_samples = stack.n, stack.n_samples
+        self.tubes = tuple(tubes)
+        self.youngs, self.shear = float(youngs_pa), float(shear_pa)
+        self.kin = trajectory_kinematics(stack.chain, stack.rho, stack.q)
+        beta = stack.K @ aug
+        phi_c = stack.phi_beta @ beta                               # N x n x n_cc
+        self.n_cc = aug.shape[1]
+        self.phi_c = np.ascontiguousarray(phi_c.reshape(-1, self.n_cc), dtype=self.dtype)
+        self.jv = self.kin.jv.astype(self.dtype)
+        has_pl = payload_delta is not None and np.any(payload_delta)
+        self.tau_payload = (stack.phi_beta @ (stack.K @ payload_delta)) if has_pl else None
+        self.transport = []
+        self.q_link, self.cols = [], []
+        pl_cols = []
+        for tube in self.tubes:
+            t_i = self._transport(tube)
+            self.transport.append(t_i)
+            h = self._tip_twists(stack, aug, tube)                   # 2 x N x 6 x n_cc
+            q = np.einsum("tab,ktbc->ktac", t_i, h)                  # 2 x N x 3 x n_cc
+            cols = np.flatnonzero(np.any(q != 0, axis=(0, 1, 2)))
+            self.cols.append(cols)
+            self.q_link.append(np.ascontiguousarray(
+                q[:, :, :, cols].reshape(2, -1, cols.size), dtype=self.dtype))
+            if has_pl:
+                hp = self._tip_twists(stack, payload_delta[:, None], tube, own=False)
+                pl_cols.append(np.einsum("tab,ktbc->ktac", t_i, hp)[..., 0])   # 2 x N x 3
+        # 3N x 2 n_tubes: columns (1/(EA) of each tube, then 1/(EI) of each tube)
+        self.q_payload = (np.ascontiguousarray(np.stack(pl_cols, 1).reshape(
+            2 * len(self.tubes), -1).T, dtype=self.dtype) if has_pl and pl_cols else None)
+
+    # -- precomputation -------------------------------------------------------------------
+    def _transport(self, tube: TubeLoad) -> np.ndarray:
+        """(N, 3, 6): tube-frame tip twist (d, theta) -> tool-point displacement (world)."""
+        f = self.kin.frames[:, tube.link + 1]
+        rot_w = f[:, :3, :3] @ tube.rot.T
+        tip = f[:, :3, 3] + rot_w[:, :, 0] * tube.length
+        r = self.kin.tool - tip
+        return np.concatenate([rot_w, -_skew_rows(r) @ rot_w], axis=2)
+
+    def _tip_twists(self, stack, aug, tube: TubeLoad, own=True) -> np.ndarray:
+        """(2, N, 6, k): tip twist in the tube frame per unit 1/(EA) and per unit 1/(EI)."""
+        i = tube.link
+        rows = stack.phi_wrench[:, 6 * i:6 * i + 6]
+        w = rows @ aug                                               # wrench through joint i
+        own_w = np.zeros_like(w)
+        if own and tube.own_cols:
+            cols = list(tube.own_cols)
+            own_w[..., cols] = rows[:, :, 10 * i:10 * i + 10] @ aug[10 * i:10 * i + 10, cols]
+        r6 = np.kron(np.eye(2), tube.rot)
+        y_tip = -(r6 @ (w - own_w))                                  # loads on the tube
+        y_own = -(r6 @ own_w)
+        ratio = self.youngs / (2 * self.shear)
+        b_ax, b_bend, b_tor = tip_bases(tube.length)
+        d_ax, d_bend, d_tor = distributed_bases(tube.length)
+        s = root_shift(tube.length)
+        out = []
+        for tip, dist in ((b_ax, d_ax), (b_bend + ratio * b_tor, d_bend + ratio * d_tor)):
+            out.append((tip @ s) @ y_tip + dist @ y_own)
+        return np.stack(out)
+
+    # -- evaluation -----------------------------------------------------------------------
+    def evaluate(self, c, curves, inv_ea, inv_ei, payload: bool = True) -> Deflection:
+        """c (n_cc, P); curves: (t1, t2, k1, k2, k3), each (n, P); inv_ea, inv_ei (n_tubes, P):
+        1 / (E A) and 1 / (E I) of each tube."""
+        n_t, n = self.n_samples, self.n
+        p = c.shape[1]
+        cd = np.asarray(c, dtype=self.dtype)
+        tau = (self.phi_c @ cd).reshape(n_t, n, p)
+        curves = [np.asarray(x)[None] for x in curves]
+        dq = gear_twist(tau, *curves)
+        gear = -(self.jv @ dq)
+        link = np.zeros((3 * n_t, p), dtype=self.dtype)
+        for m, (q, cols) in enumerate(zip(self.q_link, self.cols)):
+            cc = cd[cols]
+            link += (q[0] @ cc) * np.asarray(inv_ea[m], dtype=self.dtype)
+            link += (q[1] @ cc) * np.asarray(inv_ei[m], dtype=self.dtype)
+        link = link.reshape(n_t, 3, p)
+        gear_pl = link_pl = None
+        if payload:
+            if self.tau_payload is None:
+                gear_pl = np.zeros_like(gear)
+                link_pl = np.zeros_like(link)
+            else:
+                dq0 = gear_twist(tau - self.tau_payload[:, :, None], *curves)
+                gear_pl = -(self.jv @ (dq - dq0))
+                if self.tubes:
+                    s = np.concatenate([inv_ea, inv_ei], 0).astype(self.dtype)  # 2 m x P
+                    link_pl = (self.q_payload @ s).reshape(n_t, 3, p)
+                else:
+                    link_pl = np.zeros_like(link)
+        return Deflection(gear, link, gear_pl, link_pl, tau)
+
+    def tool_compliance(self, sample: int, tau, curve, inv_ea, inv_ei) -> np.ndarray:
+        """3 x 3 translational tool compliance of one design at one sample (m/N): the gears at
+        their tangent stiffness there, the tubes' tip compliances carried to the tool point."""
+        k = gear_tangent_stiffness(np.asarray(tau), *[np.asarray(x) for x in curve])
+        jv = self.kin.jv[sample]
+        c = (jv / k) @ jv.T
+        ratio = self.youngs / (2 * self.shear)
+        for m, tube in enumerate(self.tubes):
+            ei = 1 / inv_ei[m]
+            ct = tip_compliance(tube.length, 1 / inv_ea[m], ei, ei / ratio)
+            t_i = self.transport[m][sample]
+            c = c + t_i @ ct @ t_i.T
+        return c
+

@@ -1,0 +1,112 @@
+"""The accuracy model against the independent Pinocchio reference (virtual spring joints, static
+equilibrium by iteration) on random chains, and batched evaluation against a per-design loop."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from chains import random_chain
+from stiffness_reference import deflected_tool
+from synth_cli.catalog import load_catalogs
+from synth_cli.regressors.stack import compute_stack
+from synth_cli.selection import Payload, SelectionSettings, design_problem
+from synth_cli.selection.settings import Accuracy
+
+pytest.importorskip("pinocchio")
+GRAVITY = np.array([0.0, 0.0, -9.81])
+# synth's model is linear (the load-dependent geometric stiffness is left out): against the
+# reference's exact equilibrium it differs by about 0.1-0.2 % per mm of deviation on these
+# chains (2.2 % at 12 mm), so the comparison keeps to designs that deviate at most 5 mm
+LINEAR_RANGE_M = 5e-3
+
+
+@pytest.fixture(scope="module")
+def cat():
+    return load_catalogs()
+
+
+def _problem(chain, rho, q, cat, payload, qd=None, qdd=None, accuracy=None):
+    z = np.zeros_like(q)
+    stack = compute_stack(chain, rho, q, z if qd is None else qd, z if qdd is None else qdd,
+                          GRAVITY)
+    settings = SelectionSettings(accuracy=accuracy or Accuracy())
+    return design_problem(stack, cat, payload, settings)
+
+
+def _stiff_designs(problem, rng, count):
+    """Designs with gears from the stiffest quarter and tubes of 40-80 mm (deflections of a
+    few mm at most, where the reference's geometric effects stay well below 2 %)."""
+    sp = problem.space
+    X = rng.integers(0, sp.upper, size=(count, sp.n_genes))
+    for j in range(sp.n):
+        X[:, 2 * j + 1] = rng.integers(3 * sp.upper[2 * j + 1] // 4, sp.upper[2 * j + 1], count)
+    off = 2 * sp.n
+    X[:, off::2] = rng.integers(4, 8, size=X[:, off::2].shape)
+    X[:, off + 1::2] = rng.integers(2, 5, size=X[:, off + 1::2].shape)
+    return X
+
+
+def _reference(problem, chain, rho, x, q, curves, tubes):
+    sp = problem.space
+    c = np.append(sp.quantities(x[None]), 1.0)
+    delta = sp.delta0 + sp.A @ c[:-1]
+    link_delta = [delta[10 * i:10 * i + 10].copy() for i in range(sp.n)]
+    tube_info = {}
+    mat = sp.catalogs.tubes.material(problem.settings.material)
+    for m, i in enumerate(sp.tube_links):
+        cols = [sp.n - 1 + 2 * m, sp.n + 2 * m]
+        link_delta[i] -= sp.A[10 * i:10 * i + 10, cols] @ c[cols]
+        tube_info[i] = (sp.tube_rot[m], sp.geometry.tube_length(i), tubes["mass"][m, 0],
+                        tubes["R"][m, 0], tubes["r"][m, 0])
+    return deflected_tool(chain, rho, q, link_delta, tube_info,
+                          [tuple(cv[j, 0] for cv in curves) for j in range(sp.n)],
+                          mat.youngs_modulus_pa, mat.shear_modulus_pa, GRAVITY)
+
+
+@pytest.mark.parametrize("seed", [0, 1] + [pytest.param(s, marks=pytest.mark.slow)
+                                         for s in (2, 3, 4)])
+def test_tool_deviation_equals_pinocchio_springs(seed, cat):
+    rng = np.random.default_rng(100 + seed)
+    chain, rho = random_chain(rng, int(rng.integers(2, 6)))
+    q = rng.uniform(-np.pi, np.pi, size=(2, chain.n)) * [
+        1.0 if j.type.value == "R" else 0.3 / np.pi for j in chain.joints]
+    payload = Payload(1.0, com_m=(0.02, 0.0, 0.03))
+    problem = _problem(chain, rho, q, cat, payload)
+    acc = problem.evaluate.accuracy
+    checked = 0
+    for x in _stiff_designs(problem, rng, 8):
+        X = x[None]
+        tubes = problem.space.tube_properties(X)
+        c = np.vstack([problem.space.quantities(X), np.ones((1, 1))])
+        d = acc.deflection(X, c, tubes, payload=False)
+        if np.linalg.norm(d.total[..., 0], axis=1).max() > LINEAR_RANGE_M or checked >= 3:
+            continue
+        curves = acc.curves(X)
+        for t in range(q.shape[0]):
+            ref = _reference(problem, chain, rho, x, q[t], curves, tubes)
+            ours = d.total[t, :, 0]
+            err = np.linalg.norm(ours - ref) / np.linalg.norm(ref)
+            print(f"seed {seed} sample {t}: |ref| {np.linalg.norm(ref) * 1e3:.3f} mm, "
+                  f"error {err:.2%}")
+            assert err <= 0.02, (ours, ref)
+        checked += 1
+    assert checked >= 1
+
+
+def test_batched_evaluation_equals_a_per_design_loop(cat):
+    rng = np.random.default_rng(7)
+    chain, rho = random_chain(rng, 4)
+    n_t = 30
+    q = rng.uniform(-2, 2, size=(n_t, chain.n))
+    qd, qdd = rng.uniform(-1, 1, size=q.shape), rng.uniform(-3, 3, size=q.shape)
+    accuracy = Accuracy(max_deviation_m=1e-3, max_payload_deviation_m=5e-4,
+                        min_natural_frequency_hz=8.0)
+    problem = _problem(chain, rho, q, cat, Payload(3.0), qd, qdd, accuracy)
+    X = rng.integers(0, problem.space.upper, size=(150, problem.space.n_genes))
+    e = problem.evaluate(X)
+    k = len(problem.evaluate.accuracy.names)
+    for i in range(0, 150, 17):
+        one = problem.evaluate(X[i:i + 1])
+        np.testing.assert_allclose(one.G[0, -k:], e.G[i, -k:], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(one.deflection_m[0], e.deflection_m[i], rtol=1e-9)

@@ -113,10 +113,19 @@ def _nominal_links(design, space, links_cls):
                      joint_mass_kg=tuple(float(v) for v in drives["mass"][:, 0]))
 
 
+def _accuracy(acc):
+    """The task's accuracy section as loop-3 settings (None stays None)."""
+    if acc is None:
+        return None
+    from ..selection.settings import Accuracy
+    return Accuracy(**{f: getattr(acc, f) for f in acc.__dataclass_fields__})
+
+
 def _score(design) -> float:
-    """The first objective of the best design (mass in kg, or energy in J)."""
+    """The first objective of the best design (mass in kg, energy in J or deflection in m)."""
     best = design.best
-    return best.mass_kg if design.objectives[0].value == "mass" else float(best.energy_j)
+    return {"mass": best.mass_kg, "energy": best.energy_j,
+            "deflection": best.deflection_m}[design.objectives[0].value]
 
 
 def _front(problem, result):
@@ -186,7 +195,8 @@ def _run(spec) -> StructureResult:
     settings = SelectionSettings(objectives=d.objective, material=d.material,
                                  safety_factor=d.safety_factor, stress=d.stress,
                                  population=d.population, generations=d.generations,
-                                 stall_generations=d.stall_generations)
+                                 stall_generations=d.stall_generations,
+                                 accuracy=_accuracy(task.accuracy))
     gravity = np.asarray(task.gravity_m_s2, dtype=float)
     cache = spec.cache if spec.cache else None
     links = NominalLinks()
@@ -265,6 +275,8 @@ def _result(structure, best: _Best, timings, rounds, payload) -> StructureResult
                   "rounds": float(rounds)}
     if design.energy_j is not None:
         objectives["energy_j"] = design.energy_j
+    if design.deflection_m is not None:
+        objectives["deflection_m"] = design.deflection_m
     return StructureResult(
         name=structure.name, status=Status.OK, message="", structure=structure.to_json(),
         chain=replace(structure, joints=cand.chain.joints).to_json(),

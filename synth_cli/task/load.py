@@ -12,8 +12,8 @@ from ..dof import TaskDoF
 from ..errors import ConfigError, did_you_mean
 from ..yamlsafe import load_yaml
 from .environment import parse_bodies, parse_environment
-from .schema import (BaseRegion, Catalogs, Conditioning, CsvSamples, DriveTrain, Hessian,
-                     JointLimits, LinkLengths, ObjectiveWeights, Payload, Profile,
+from .schema import (Accuracy, BaseRegion, Catalogs, Conditioning, CsvSamples, DriveTrain,
+                     Hessian, JointLimits, LinkLengths, ObjectiveWeights, Payload, Profile,
                      SolverSettings, Task, Waypoints)
 
 WAYPOINT_SIZE = {TaskDoF.PLANAR: 3, TaskDoF.SCHOENFLIES: 4, TaskDoF.GENERAL: 6}
@@ -111,7 +111,7 @@ def load_task(path: str | Path) -> Task:
 
 _TOP = ("name", "dof", "trajectory", "n_samples", "gravity_m_s2", "payload", "tool_offset_m",
         "base", "link_lengths", "joint_limits", "conditioning", "objective", "solver", "seed",
-        "catalogs", "drivetrain", "environment", "bodies")
+        "catalogs", "drivetrain", "environment", "bodies", "accuracy")
 
 
 def parse_task(raw, path: Path) -> Task:
@@ -174,6 +174,11 @@ def parse_task(raw, path: Path) -> Task:
     if "environment" in raw:
         kw["environment"] = parse_environment(r, raw["environment"])
     kw["bodies"] = parse_bodies(r, raw.get("bodies", {}))
+    if "accuracy" in raw:
+        kw["accuracy"] = r.section(raw, "accuracy", Accuracy, {
+            k: pos for k in ("max_deviation_m", "max_payload_deviation_m",
+                             "min_natural_frequency_hz", "encoder_revolute_rad",
+                             "encoder_prismatic_m")})
     return Task(name=raw["name"].strip(), dof=dof, trajectory=trajectory, source=path.resolve(),
                 **kw)
 
@@ -185,11 +190,12 @@ def _text(r: _Reader, value, key: str) -> str:
 
 
 def _objective(r: _Reader, value, key: str) -> str:
-    allowed = ("mass", "energy")
+    allowed = ("mass", "energy", "deflection")
     parts = [p.strip() for p in _text(r, value, key).split(",")]
     bad = [p for p in parts if p not in allowed]
-    if bad or len(set(parts)) != len(parts):
-        r.fail(key, f"{value!r}: expected mass, energy or mass,energy")
+    if bad or len(set(parts)) != len(parts) or len(parts) > 2:
+        r.fail(key, f"{value!r}: expected mass, energy, deflection or a pair of them "
+               f"(mass,energy, mass,deflection, ...)")
     return ",".join(parts)
 
 

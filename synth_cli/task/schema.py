@@ -123,13 +123,24 @@ class SolverSettings:
 class DriveTrain:
     """Loop 3 (drive-train and link-tube selection) settings."""
 
-    objective: str = "mass"  # "mass", "energy" or "mass,energy" (a Pareto front)
+    objective: str = "mass"  # "mass", "energy", "deflection" or a pair such as "mass,energy"
     material: str = "Al 6061-T6"  # tube material, by name in the tube catalog
     safety_factor: float = 2.0  # von Mises stress against yield strength / safety factor
     stress: bool = True
     population: int = 100
     generations: int = 100
     stall_generations: int = 25
+
+
+@dataclass(frozen=True)
+class Accuracy:
+    """Tool-point accuracy limits (docs/drivetrain.md); a limit left out is not imposed."""
+
+    max_deviation_m: float | None = None          # elastic deviation (gears + tubes), any sample
+    max_payload_deviation_m: float | None = None  # its payload-induced part
+    min_natural_frequency_hz: float | None = None  # each joint's sqrt(K1 / J_load) / 2 pi
+    encoder_revolute_rad: float = 7 / 3600 * math.pi / 180     # 7 arcsec
+    encoder_prismatic_m: float = 10e-6
 
 
 @dataclass(frozen=True)
@@ -162,4 +173,5 @@ class Task:
     drivetrain: DriveTrain = field(default_factory=DriveTrain)
     environment: Environment = field(default_factory=Environment)
     bodies: BodySettings = field(default_factory=BodySettings)
+    accuracy: Accuracy | None = None  # None: not evaluated (results as without the key)
     source: Path | None = None

@@ -24,6 +24,7 @@ from synth_cli.regressors import regressor_stack  # noqa: E402
 from synth_cli.robots import reference_chain  # noqa: E402
 from synth_cli.selection import (Payload, SelectionSettings, design_problem,  # noqa: E402
                                  select_drivetrain)
+from synth_cli.selection.settings import Accuracy  # noqa: E402
 
 
 def trajectory(n, n_samples, period_s=2.0):
@@ -44,11 +45,39 @@ def rate(problem, X, repeats):
     return X.shape[0] / best
 
 
+def accuracy_rates(stack, cat, payload, base, X, repeats):
+    """Designs per second with the accuracy constraints off and on, same run, same designs
+    (interleaved repeats, best of each, so machine noise hits both alike)."""
+    cases = [("off", base),
+             ("deviation", replace(base, accuracy=Accuracy(max_deviation_m=1e-3))),
+             ("deviation + payload deviation", replace(base, accuracy=Accuracy(
+                 max_deviation_m=1e-3, max_payload_deviation_m=5e-4))),
+             ("deviation + payload + natural frequency", replace(base, accuracy=Accuracy(
+                 max_deviation_m=1e-3, max_payload_deviation_m=5e-4,
+                 min_natural_frequency_hz=8.0)))]
+    problems = []
+    for label, st in cases:
+        t0 = time.perf_counter()
+        problems.append((label, design_problem(stack, cat, payload, st)))
+        print(f"  setup {label}: {time.perf_counter() - t0:.2f} s")
+    best = {label: 0.0 for label, _ in cases}
+    for _ in range(repeats):
+        for label, pr in problems:
+            best[label] = max(best[label], rate(pr, X, 1))
+    print("accuracy constraints (stress on, float64, 1 thread, chunk 64; best of %d):" % repeats)
+    print("| accuracy | designs/s | on / off |")
+    print("|---|---|---|")
+    for label, _ in cases:
+        print(f"| {label} | {best[label]:,.0f} | {best[label] / best['off']:.2f} |")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--samples", type=int, default=1000)
     ap.add_argument("--robot", default="lwr")
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--accuracy-only", action="store_true",
+                    help="only the accuracy on/off comparison")
     args = ap.parse_args()
     chain = reference_chain(args.robot)
     t, q, qd, qdd = trajectory(chain.n, args.samples)
@@ -68,6 +97,9 @@ def main():
     rng = np.random.default_rng(0)
     X = rng.integers(0, problem.space.upper, size=(2000, problem.space.n_genes))
     repeats = 2 if args.quick else 5
+    accuracy_rates(stack, cat, payload, base, X, repeats)
+    if args.accuracy_only:
+        return
     print("designs per second (2000 random designs, best of %d):" % repeats)
     print("| stress | dtype | threads | chunk | designs/s |")
     print("|---|---|---|---|---|")

@@ -110,3 +110,23 @@ def test_batched_evaluation_equals_a_per_design_loop(cat):
         one = problem.evaluate(X[i:i + 1])
         np.testing.assert_allclose(one.G[0, -k:], e.G[i, -k:], rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(one.deflection_m[0], e.deflection_m[i], rtol=1e-9)
+
+
+def test_blocked_worst_equals_the_full_arrays(cat):
+    """`ToolDeflection.worst` (the loop-3 path, sample blocks) equals the maxima of
+    `evaluate`'s full arrays."""
+    rng = np.random.default_rng(11)
+    chain, rho = random_chain(rng, 5)
+    q = rng.uniform(-2, 2, size=(300, chain.n))
+    qd, qdd = rng.uniform(-1, 1, size=q.shape), rng.uniform(-3, 3, size=q.shape)
+    problem = _problem(chain, rho, q, cat, Payload(3.0), qd, qdd)
+    acc = problem.evaluate.accuracy
+    X = rng.integers(0, problem.space.upper, size=(40, problem.space.n_genes))
+    tubes = problem.space.tube_properties(X)
+    c = np.vstack([problem.space.quantities(X), np.ones((1, 40))])
+    d = acc.deflection(X, c, tubes, payload=True)
+    inv_ea, inv_ei = acc.sections(tubes)
+    worst, worst_pl = acc.model.worst(c, acc.curves(X), inv_ea, inv_ei, True, block=37)
+    np.testing.assert_allclose(worst, np.linalg.norm(d.total, axis=1).max(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(worst_pl, np.linalg.norm(d.payload, axis=1).max(axis=0),
+                               rtol=1e-12)

@@ -70,7 +70,8 @@ class AccuracyEvaluator:
         self.inertia = None
         if acc.min_natural_frequency_hz is not None:
             r = inertia_regressor(stack.chain, stack.rho, stack.q) @ aug      # N x n x n_cc
-            self.inertia = np.ascontiguousarray(r.transpose(1, 0, 2), dtype=settings.dtype)
+            self.inertia = np.ascontiguousarray(r.transpose(1, 0, 2).reshape(-1, r.shape[2]),
+                                                dtype=settings.dtype)       # n N x n_cc
         names = []
         if acc.max_deviation_m is not None:
             names.append("deviation")
@@ -101,16 +102,18 @@ class AccuracyEvaluator:
 
     def __call__(self, X, c, tubes):
         """-> (G columns (P, k), worst deviation (P,) in m)."""
-        d = self.deflection(X, c, tubes)
-        worst = _worst(d.total)
+        inv_ea, inv_ei = self.sections(tubes)
+        worst, worst_pl = self.model.worst(c, self.curves(X), inv_ea, inv_ei, self.need_payload)
         acc, cols = self.accuracy, []
         if acc.max_deviation_m is not None:
             cols.append(worst / acc.max_deviation_m - 1)
         if self.need_payload:
-            cols.append(_worst(d.payload) / acc.max_payload_deviation_m - 1)
+            cols.append((worst_pl if worst_pl is not None else np.zeros_like(worst))
+                        / acc.max_payload_deviation_m - 1)
         if self.inertia is not None:
             k1 = self.curves(X)[2]                                         # n x P
-            j_load = np.stack([(r @ c.astype(r.dtype)).max(axis=0) for r in self.inertia])
+            n, p = self.space.n, c.shape[1]
+            j_load = (self.inertia @ c.astype(self.inertia.dtype)).reshape(n, -1, p).max(axis=1)
             omega2 = (2 * np.pi * acc.min_natural_frequency_hz) ** 2
             cols += list(omega2 * j_load.astype(np.float64) / k1 - 1)
         g = np.stack(cols, axis=1) if cols else np.zeros((c.shape[1], 0))

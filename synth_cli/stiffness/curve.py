@@ -21,3 +21,24 @@ def gear_tangent_stiffness(tau, t1, t2, k1, k2, k3):
     """d tau / d phi at tau: the slope of the segment |tau| lies on (K1 at |tau| = T1)."""
     a = np.abs(tau)
     return np.where(a <= t1, k1, np.where(a <= t2, k2, k3))
+
+
+def curve_coefficients(t1, t2, k1, k2, k3):
+    """(T1, T2, 1/K1 - 1/K2, 1/K2 - 1/K3, 1/K3): the form `twist_from` evaluates."""
+    return t1, t2, 1 / k1 - 1 / k2, 1 / k2 - 1 / k3, 1 / k3
+
+
+def twist_from(tau, coefficients):
+    """`gear_twist` from `curve_coefficients` in nine array passes (the loop-3 fast path):
+    phi = tau / K3 + (1/K1 - 1/K2) clip(tau, -T1, T1) + (1/K2 - 1/K3) clip(tau, -T2, T2)."""
+    t1, t2, d1, d2, s3 = coefficients
+    out = np.minimum(tau, t1)
+    np.maximum(out, -t1, out=out)
+    out *= d1
+    tmp = np.minimum(tau, t2)
+    np.maximum(tmp, -t2, out=tmp)
+    tmp *= d2
+    out += tmp
+    np.multiply(tau, s3, out=tmp)
+    out += tmp
+    return out

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .beam import distributed_bases, root_shift, tip_bases, tip_compliance
-from .curve import gear_tangent_stiffness, gear_twist
+from .curve import curve_coefficients, gear_tangent_stiffness, twist_from
 from .kinematics import trajectory_kinematics
 
 
@@ -98,9 +98,18 @@ class ToolDeflection:
             if has_pl:
                 hp = self._tip_twists(stack, payload_delta[:, None], tube, own=False)
                 pl_cols.append(np.einsum("tab,ktbc->ktac", t_i, hp)[..., 0])   # 2 x N x 3
+        # all tubes side by side: (N, 3, sum 2 k_i), columns (ax cols of tube 0, bend cols of
+        # tube 0, ax cols of tube 1, ...); a design block multiplies it with the matching
+        # stack of c rows scaled by 1/(EA), 1/(EI) (`_link_rhs`), one product for all tubes
+        parts = [q.reshape(2, self.n_samples, 3, -1) for q in self.q_link]
+        self.q_link_all = (np.ascontiguousarray(np.concatenate(
+            [np.concatenate([q[0], q[1]], axis=2) for q in parts], axis=2))
+            if parts else np.zeros((self.n_samples, 3, 0), dtype=self.dtype))
         # 3N x 2 n_tubes: columns (1/(EA) of each tube, then 1/(EI) of each tube)
         self.q_payload = (np.ascontiguousarray(np.stack(pl_cols, 1).reshape(
             2 * len(self.tubes), -1).T, dtype=self.dtype) if has_pl and pl_cols else None)
+        self.q_payload_t = (None if self.q_payload is None
+                            else self.q_payload.reshape(self.n_samples, 3, -1))
 
     # -- precomputation -------------------------------------------------------------------
     def _transport(self, tube: TubeLoad) -> np.ndarray:
@@ -140,22 +149,18 @@ class ToolDeflection:
         p = c.shape[1]
         cd = np.asarray(c, dtype=self.dtype)
         tau = (self.phi_c @ cd).reshape(n_t, n, p)
-        curves = [np.asarray(x)[None] for x in curves]
-        dq = gear_twist(tau, *curves)
+        coef = self._coefficients(curves)
+        dq = twist_from(tau, coef)
         gear = -(self.jv @ dq)
-        link = np.zeros((3 * n_t, p), dtype=self.dtype)
-        for m, (q, cols) in enumerate(zip(self.q_link, self.cols)):
-            cc = cd[cols]
-            link += (q[0] @ cc) * np.asarray(inv_ea[m], dtype=self.dtype)
-            link += (q[1] @ cc) * np.asarray(inv_ei[m], dtype=self.dtype)
-        link = link.reshape(n_t, 3, p)
+        link = (self.q_link_all.reshape(3 * n_t, -1) @ self._link_rhs(cd, inv_ea, inv_ei)
+                ).reshape(n_t, 3, p)
         gear_pl = link_pl = None
         if payload:
             if self.tau_payload is None:
                 gear_pl = np.zeros_like(gear)
                 link_pl = np.zeros_like(link)
             else:
-                dq0 = gear_twist(tau - self.tau_payload[:, :, None], *curves)
+                dq0 = twist_from(tau - self.tau_payload[:, :, None], coef)
                 gear_pl = -(self.jv @ (dq - dq0))
                 if self.tubes:
                     s = np.concatenate([inv_ea, inv_ei], 0).astype(self.dtype)  # 2 m x P
@@ -163,6 +168,56 @@ class ToolDeflection:
                 else:
                     link_pl = np.zeros_like(link)
         return Deflection(gear, link, gear_pl, link_pl, tau)
+
+    def worst(self, c, curves, inv_ea, inv_ei, payload: bool = False, block: int = 128):
+        """max over samples of |dx_total| and (payload=True) of |dx_payload|, (P,) each: the
+        same arithmetic as `evaluate`, sample block by sample block so the working arrays stay
+        in cache (the loop-3 path)."""
+        n_t, n = self.n_samples, self.n
+        p = c.shape[1]
+        cd = np.asarray(c, dtype=self.dtype)
+        coef = self._coefficients(curves)
+        rhs = self._link_rhs(cd, inv_ea, inv_ei)
+        q_all = self.q_link_all
+        payload = payload and self.tau_payload is not None
+        if payload and self.tubes:
+            s_pl = np.concatenate([inv_ea, inv_ei], 0).astype(self.dtype)
+        phi = self.phi_c.reshape(n_t, n, self.n_cc)
+        best = np.zeros(p, dtype=self.dtype)
+        best_pl = np.zeros(p, dtype=self.dtype)
+        for a in range(0, n_t, block):
+            b = min(a + block, n_t)
+            k = b - a
+            tau = (phi[a:b].reshape(-1, self.n_cc) @ cd).reshape(k, n, p)
+            dq = twist_from(tau, coef)
+            jv = self.jv[a:b]
+            dx = (q_all[a:b].reshape(3 * k, -1) @ rhs).reshape(k, 3, p)
+            dx -= jv @ dq
+            np.maximum(best, np.einsum("tap,tap->tp", dx, dx).max(axis=0), out=best)
+            if payload:
+                tau -= self.tau_payload[a:b, :, None].astype(self.dtype)
+                dq -= twist_from(tau, coef)
+                pl = -(jv @ dq)
+                if self.tubes:
+                    pl += (self.q_payload_t[a:b].reshape(-1, s_pl.shape[0]) @ s_pl).reshape(
+                        k, 3, p)
+                np.maximum(best_pl, np.einsum("tap,tap->tp", pl, pl).max(axis=0), out=best_pl)
+        out = np.sqrt(best.astype(np.float64))
+        return (out, np.sqrt(best_pl.astype(np.float64))) if payload else (out, None)
+
+    def _coefficients(self, curves):
+        t1, t2, d1, d2, s3 = curve_coefficients(*[np.asarray(x, dtype=np.float64)
+                                                  for x in curves])
+        return [np.asarray(x, dtype=self.dtype)[None] for x in (t1, t2, d1, d2, s3)]
+
+    def _link_rhs(self, cd, inv_ea, inv_ei):
+        """The rows of c each tube's link matrix uses, scaled by its 1/(EA) and 1/(EI)."""
+        rows = []
+        for m, cols in enumerate(self.cols):
+            cc = cd[cols]
+            rows += [cc * np.asarray(inv_ea[m], dtype=self.dtype),
+                     cc * np.asarray(inv_ei[m], dtype=self.dtype)]
+        return np.concatenate(rows, 0) if rows else np.zeros((0, cd.shape[1]), self.dtype)
 
     def tool_compliance(self, sample: int, tau, curve, inv_ea, inv_ei) -> np.ndarray:
         """3 x 3 translational tool compliance of one design at one sample (m/N): the gears at

@@ -150,4 +150,9 @@ def plot_results(results, out_dir, names=None) -> list[Path]:
             continue
         paths += plot_drives(reader, name, out)
         paths.append(plot_sketch(reader, name, out))
+        from .plots_accuracy import plot_accuracy
+
+        acc = plot_accuracy(reader, name, out)     # tasks with accuracy: only
+        if acc is not None:
+            paths.append(acc)
     return paths

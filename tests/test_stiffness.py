@@ -170,3 +170,21 @@ def test_two_link_planar_arm_by_hand_superposition():
     hand = ((l1 + l2)**2 / k1 + l2**2 / k2 + (l1**3 / 3 + l1**2 * l2 + l1 * l2**2) / ei
             + l2**3 / (3 * ei))
     assert c[2, 2] == pytest.approx(hand, rel=1e-9)
+
+
+def test_report_natural_frequency_encoder_and_stiffness_of_one_joint():
+    from synth_cli.stiffness.report import accuracy_report
+
+    L, m, k = 0.5, 4.0, 2.0e4
+    chain = _one_link(L, vertical_axis=False)
+    stack = _static(chain, [[0.0], [0.4], [-0.3]])
+    aug = np.column_stack([point_mass_column([L, 0, 0]) * m])
+    model = ToolDeflection(stack, aug, [], E, SHEAR, None)
+    rep = accuracy_report(model, stack, aug, [1.0], [[0.0], [0.0], [k], [k], [k]], [], [],
+                          [math.radians(4 / 60)], [j.type for j in chain.joints])
+    assert rep.natural_frequency_hz[0] == pytest.approx(math.sqrt(k / (m * L**2)) / (2 * math.pi))
+    assert rep.encoder_error_m == pytest.approx(L * 7 / 3600 * math.pi / 180)
+    assert rep.worst_sample == 0                          # horizontal: the largest gravity torque
+    assert rep.max_deviation_m == pytest.approx(m * G * L / k * L, rel=1e-9)
+    assert rep.tool_stiffness_n_m == pytest.approx(k / L**2, rel=1e-9)
+    assert rep.backlash_m == 0                          # the torque never changes sign

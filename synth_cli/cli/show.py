@@ -112,7 +112,11 @@ def show(results, fmt, name, pareto):
         else:
             click.echo(ranking_table(rows))
         return
-    detail = _detail(reader.structure(name))
+    result = reader.structure(name)
+    detail = _detail(result)
+    if result.accuracy is not None:
+        from .show_accuracy import accuracy_detail
+        detail["accuracy"] = accuracy_detail(result.accuracy)
     if fmt == "json":
         if not math.isfinite(detail["objective"]):
             detail["objective"] = None
@@ -127,6 +131,9 @@ def show(results, fmt, name, pareto):
     if joints:
         lines.append(drive_table(joints))
     lines += parts_tables(detail)
+    if result.accuracy is not None:
+        from .show_accuracy import accuracy_lines
+        lines += accuracy_lines(result.accuracy)
     for stage, seconds in detail["timings_s"].items():
         lines.append(f"  time {stage:<20} {seconds:8.3f} s")
     click.echo("\n".join(line for line in lines if line))

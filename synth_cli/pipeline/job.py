@@ -121,6 +121,15 @@ def _accuracy(acc):
     return Accuracy(**{f: getattr(acc, f) for f in acc.__dataclass_fields__})
 
 
+def _accuracy_report(problem, design):
+    """The accuracy figures of the stored design (None when the task has no accuracy)."""
+    evaluator = problem.evaluate.accuracy
+    if evaluator is None:
+        return None
+    from ..selection.accuracy import design_report
+    return design_report(evaluator, design.genome)
+
+
 def _score(design) -> float:
     """The first objective of the best design (mass in kg, energy in J or deflection in m)."""
     best = design.best
@@ -287,4 +296,5 @@ def _result(structure, best: _Best, timings, rounds, payload) -> StructureResult
         motor=design.motors, gear=design.transmissions, tau=tau,
         margins=_margins(design, len(structure.joints)), limits=limits,
         tubes=parts["tubes"], material=best.problem.settings.material, drives=parts["drives"],
-        mass_breakdown=parts["mass"], pareto=_front(best.problem, best.design))
+        mass_breakdown=parts["mass"], pareto=_front(best.problem, best.design),
+        accuracy=_accuracy_report(best.problem, design))

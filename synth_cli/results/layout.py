@@ -11,6 +11,7 @@ import json
 import h5py
 import numpy as np
 
+from .accuracy import ACCURACY, accuracy_digest, read_accuracy, write_accuracy
 from .pareto import front_digest, read_front, write_front
 from .record import Status, StructureResult
 
@@ -79,6 +80,10 @@ def checksum(result: StructureResult) -> str:
         for part in front_digest(result.pareto):
             h.update(PARETO.encode())
             h.update(part)
+    if result.accuracy is not None:  # only tasks with accuracy: other checksums unchanged
+        for part in accuracy_digest(result.accuracy):
+            h.update(ACCURACY.encode())
+            h.update(part)
     return h.hexdigest()
 
 
@@ -114,6 +119,8 @@ def write_structure(group: h5py.Group, r: StructureResult) -> None:
         group.attrs[BODIES] = json.dumps(r.bodies)
     if "clearance/min" in group:
         group["clearance/min"].attrs["pairs"] = json.dumps([list(p) for p in r.clearance_pairs])
+    if r.accuracy is not None:
+        write_accuracy(group.create_group(ACCURACY), r.accuracy)
     group.attrs["sha256"] = checksum(r)
 
 
@@ -148,6 +155,8 @@ def read_structure(group: h5py.Group, name: str) -> StructureResult:
     if "clearance/min" in group:
         r.clearance_pairs = tuple(tuple(p) for p in
                                   json.loads(group["clearance/min"].attrs["pairs"]))
+    if ACCURACY in group:
+        r.accuracy = read_accuracy(group[ACCURACY])
     if a.get("sha256") != checksum(r):
         raise ValueError(f"structure {name}: stored checksum does not match its data")
     return r

@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .pareto import ParetoFront
+
+if TYPE_CHECKING:
+    from ..stiffness.report import AccuracyReport
 
 
 class Status(enum.Enum):
@@ -68,6 +72,7 @@ class StructureResult:
     material: str = ""
     drives: dict[str, np.ndarray] = field(default_factory=dict)
     mass_breakdown: dict[str, float] = field(default_factory=dict)
+    accuracy: AccuracyReport | None = None   # tool-point accuracy (results/accuracy.py)
 
     @property
     def sort_key(self):

@@ -55,6 +55,7 @@ class AccuracyEvaluator:
 
     def __init__(self, stack, space, settings, aug):
         self.space, self.accuracy = space, settings.accuracy or Accuracy()
+        self.stack, self.aug = stack, aug
         if stack.phi_wrench is None:
             raise ConfigError("the accuracy model needs a regressor stack with wrenches")
         mat = space.catalogs.tubes.material(settings.material)
@@ -124,3 +125,23 @@ def _worst(dx) -> np.ndarray:
     """max over samples of |dx| (dx: N x 3 x P) -> (P,) float64."""
     sq = np.einsum("tap,tap->tp", dx, dx)
     return np.sqrt(sq.max(axis=0).astype(np.float64))
+
+
+def design_report(evaluator: AccuracyEvaluator, genome):
+    """The `AccuracyReport` of one design (genome) of this evaluator's problem."""
+    from ..stiffness.report import accuracy_report
+
+    sp = evaluator.space
+    X = np.asarray([genome], dtype=np.int64)
+    tubes = sp.tube_properties(X)
+    c = np.append(sp.quantities(X, tubes=tubes)[:, 0], 1.0)
+    inv_ea, inv_ei = evaluator.sections(tubes)
+    back = np.zeros(sp.n)
+    for j, t in enumerate(sp.types):
+        if t is JointType.R:
+            g = sp.catalogs.gears[X[0, 2 * j + 1]]
+            back[j] = g.backlash_rad or 0.0
+    acc = evaluator.accuracy
+    return accuracy_report(evaluator.model, evaluator.stack, evaluator.aug, c, [x[:, 0] for x in evaluator.curves(X)],
+                           inv_ea[:, 0], inv_ei[:, 0], back, sp.types,
+                           (acc.encoder_revolute_rad, acc.encoder_prismatic_m))

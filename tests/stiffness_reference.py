@@ -117,3 +117,25 @@ def deflected_tool(chain, rho, q, link_delta, tubes, curves, youngs, shear, grav
 def _place(pin, inertia, frame):
     """An inertia given in `frame` (4x4 in the parent joint frame) moved into the joint frame."""
     return pin.SE3(frame[:3, :3], frame[:3, 3]).act(inertia)
+
+
+def reference_of(problem, chain, rho, x, q, gravity, segments=12):
+    """`deflected_tool` for design x (genome) of a loop-3 DesignProblem (with accuracy) at q:
+    its links split into the tube and everything else, its gear curves and tube sections."""
+    sp = problem.space
+    X = np.asarray(x)[None]
+    tubes = sp.tube_properties(X)
+    curves = problem.evaluate.accuracy.curves(X)
+    c = np.append(sp.quantities(X), 1.0)
+    delta = sp.delta0 + sp.A @ c[:-1]
+    link_delta = [delta[10 * i:10 * i + 10].copy() for i in range(sp.n)]
+    tube_info = {}
+    mat = sp.catalogs.tubes.material(problem.settings.material)
+    for m, i in enumerate(sp.tube_links):
+        cols = [sp.n - 1 + 2 * m, sp.n + 2 * m]
+        link_delta[i] -= sp.A[10 * i:10 * i + 10, cols] @ c[cols]
+        tube_info[i] = (sp.tube_rot[m], sp.geometry.tube_length(i), tubes["mass"][m, 0],
+                        tubes["R"][m, 0], tubes["r"][m, 0])
+    return deflected_tool(chain, rho, q, link_delta, tube_info,
+                          [tuple(cv[j, 0] for cv in curves) for j in range(sp.n)],
+                          mat.youngs_modulus_pa, mat.shear_modulus_pa, gravity, segments)

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 
 from synth_cli.cli.main import main
@@ -43,3 +44,38 @@ def test_accuracy_results_show_and_plot(tmp_path, capsys):
     assert detail["accuracy"]["max_deviation_m"] == rep.max_deviation_m
     assert main(["plot", str(out), "-o", str(tmp_path / "plots")]) == 0
     assert (tmp_path / "plots" / "S3RRR1_accuracy.png").is_file()
+    _best_design_against_pinocchio(r, doc)
+
+
+def _best_design_against_pinocchio(r, doc):
+    """The example task's best design (loop 3 on the stored kinematics, the task's settings)
+    against the Pinocchio virtual-spring reference, static, at three trajectory samples."""
+    pytest.importorskip("pinocchio")
+    from stiffness_reference import reference_of
+    from synth_cli.catalog import load_catalogs
+    from synth_cli.regressors.stack import compute_stack
+    from synth_cli.results.robot import chain_of
+    from synth_cli.selection import Payload, SelectionSettings, design_problem, select_drivetrain
+    from synth_cli.selection.settings import Accuracy
+
+    chain, rho = chain_of(r)
+    gravity = np.asarray(doc["gravity_m_s2"], dtype=float)
+    pl = doc["payload"]
+    payload = Payload(pl["mass_kg"], tuple(pl["com_m"]), tuple(pl["inertia_kgm2"]))
+    settings = SelectionSettings(population=16, generations=12, stall_generations=6,
+                                 accuracy=Accuracy(max_deviation_m=LIMIT))
+    cat = load_catalogs()
+    stack = compute_stack(chain, rho, r.q, r.qd, r.qdd, gravity)
+    best = select_drivetrain(stack, cat, payload, np.random.default_rng(0), settings).best
+    q = r.q[[0, r.q.shape[0] // 2, -1]]
+    z = np.zeros_like(q)
+    static = design_problem(compute_stack(chain, rho, q, z, z, gravity), cat, payload, settings)
+    X = np.array([best.genome])
+    tubes = static.space.tube_properties(X)
+    c = np.vstack([static.space.quantities(X), np.ones((1, 1))])
+    ours = static.evaluate.accuracy.deflection(X, c, tubes, payload=False).total[:, :, 0]
+    for t in range(3):
+        ref = reference_of(static, chain, rho, best.genome, q[t], gravity)
+        print(f"example best design, sample {t}: |ref| {np.linalg.norm(ref) * 1e3:.4f} mm, "
+              f"error {np.linalg.norm(ours[t] - ref) / np.linalg.norm(ref):.3%}")
+        assert np.linalg.norm(ours[t] - ref) <= 0.02 * np.linalg.norm(ref), (ours[t], ref)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from chains import random_chain
-from stiffness_reference import deflected_tool
+from stiffness_reference import reference_of
 from synth_cli.catalog import load_catalogs
 from synth_cli.regressors.stack import compute_stack
 from synth_cli.selection import Payload, SelectionSettings, design_problem
@@ -47,23 +47,6 @@ def _stiff_designs(problem, rng, count):
     return X
 
 
-def _reference(problem, chain, rho, x, q, curves, tubes):
-    sp = problem.space
-    c = np.append(sp.quantities(x[None]), 1.0)
-    delta = sp.delta0 + sp.A @ c[:-1]
-    link_delta = [delta[10 * i:10 * i + 10].copy() for i in range(sp.n)]
-    tube_info = {}
-    mat = sp.catalogs.tubes.material(problem.settings.material)
-    for m, i in enumerate(sp.tube_links):
-        cols = [sp.n - 1 + 2 * m, sp.n + 2 * m]
-        link_delta[i] -= sp.A[10 * i:10 * i + 10, cols] @ c[cols]
-        tube_info[i] = (sp.tube_rot[m], sp.geometry.tube_length(i), tubes["mass"][m, 0],
-                        tubes["R"][m, 0], tubes["r"][m, 0])
-    return deflected_tool(chain, rho, q, link_delta, tube_info,
-                          [tuple(cv[j, 0] for cv in curves) for j in range(sp.n)],
-                          mat.youngs_modulus_pa, mat.shear_modulus_pa, GRAVITY)
-
-
 @pytest.mark.parametrize("seed", [0, 1] + [pytest.param(s, marks=pytest.mark.slow)
                                          for s in (2, 3, 4)])
 def test_tool_deviation_equals_pinocchio_springs(seed, cat):
@@ -82,9 +65,8 @@ def test_tool_deviation_equals_pinocchio_springs(seed, cat):
         d = acc.deflection(X, c, tubes, payload=False)
         if np.linalg.norm(d.total[..., 0], axis=1).max() > LINEAR_RANGE_M or checked >= 3:
             continue
-        curves = acc.curves(X)
         for t in range(q.shape[0]):
-            ref = _reference(problem, chain, rho, x, q[t], curves, tubes)
+            ref = reference_of(problem, chain, rho, x, q[t], GRAVITY)
             ours = d.total[t, :, 0]
             err = np.linalg.norm(ours - ref) / np.linalg.norm(ref)
             print(f"seed {seed} sample {t}: |ref| {np.linalg.norm(ref) * 1e3:.3f} mm, "

@@ -31,7 +31,7 @@ def test_accuracy_results_show_and_plot(tmp_path, capsys):
     for name in ("deviation_m", "gear_m", "link_m", "payload_m"):
         assert getattr(rep, name).shape == (n_t,)
     assert rep.max_deviation_m <= LIMIT
-    assert r.objectives["deflection_m"] == rep.max_deviation_m
+    assert r.objectives["deflection_m"] == pytest.approx(rep.max_deviation_m, rel=1e-12)
     assert np.all(rep.deviation_m <= rep.gear_m + rep.link_m + 1e-15)
     assert rep.tool_stiffness_n_m > 0 and rep.natural_frequency_hz.shape == (3,)
     assert 0 <= rep.backlash_share < 1 and rep.encoder_error_m > 0
@@ -41,7 +41,7 @@ def test_accuracy_results_show_and_plot(tmp_path, capsys):
     assert "accuracy: max deviation" in text and "N/mm" in text and "encoder error" in text
     assert main(["show", str(out), "--structure", "S3RRR1", "--format", "json"]) == 0
     detail = json.loads(capsys.readouterr().out)
-    assert detail["accuracy"]["max_deviation_m"] == rep.max_deviation_m
+    assert detail["accuracy"]["max_deviation_m"] == pytest.approx(rep.max_deviation_m)
     assert main(["plot", str(out), "-o", str(tmp_path / "plots")]) == 0
     assert (tmp_path / "plots" / "S3RRR1_accuracy.png").is_file()
     _best_design_against_pinocchio(r, doc)

@@ -112,3 +112,14 @@ def test_blocked_worst_equals_the_full_arrays(cat):
     np.testing.assert_allclose(worst, np.linalg.norm(d.total, axis=1).max(axis=0), rtol=1e-12)
     np.testing.assert_allclose(worst_pl, np.linalg.norm(d.payload, axis=1).max(axis=0),
                                rtol=1e-12)
+    # loop 3's path: the torques gathered from its signed rows (qd = 0 samples included)
+    qd[::7] = 0.0
+    problem = _problem(chain, rho, q, cat, Payload(3.0), qd, qdd,
+                       Accuracy(max_deviation_m=1e-3, max_payload_deviation_m=5e-4))
+    acc = problem.evaluate.accuracy
+    e = problem.evaluate(X)
+    d = acc.deflection(X, c, tubes, payload=True)
+    np.testing.assert_allclose(e.deflection_m, np.linalg.norm(d.total, axis=1).max(axis=0),
+                               rtol=1e-12)
+    np.testing.assert_allclose(e.G[:, -1] + 1, np.linalg.norm(d.payload, axis=1).max(axis=0)
+                               / 5e-4, rtol=1e-12)

@@ -59,9 +59,12 @@ class AccuracyEvaluator:
     """Builds the model once per regressor stack; `__call__` gives the constraint columns and
     the worst deviation of a population block."""
 
-    def __init__(self, stack, space, settings, aug):
+    def __init__(self, stack, space, settings, aug, torque_rows=None):
         self.space, self.accuracy = space, settings.accuracy or Accuracy()
         self.stack, self.aug = stack, aug
+        # (row_of (N, n), row_sign (N, n)): sample t of joint j is row row_of[t, j] of loop 3's
+        # signed torque rows, times row_sign[t, j]; lets __call__ reuse loop 3's torque product
+        self.torque_rows = torque_rows
         if stack.phi_wrench is None:
             raise ConfigError("the accuracy model needs a regressor stack with wrenches")
         mat = space.catalogs.tubes.material(settings.material)
@@ -107,10 +110,15 @@ class AccuracyEvaluator:
         return self.model.evaluate(c, self.curves(X), inv_ea, inv_ei,
                                    payload=self.need_payload if payload is None else payload)
 
-    def __call__(self, X, c, tubes):
-        """-> (G columns (P, k), worst deviation (P,) in m)."""
+    def __call__(self, X, c, tubes, tau_rows=None):
+        """-> (G columns (P, k), worst deviation (P,) in m). tau_rows: loop 3's signed torque
+        rows (n, rows, P) of these designs, reused instead of a second torque product."""
         inv_ea, inv_ei = self.sections(tubes)
-        worst, worst_pl = self.model.worst(c, self.curves(X), inv_ea, inv_ei, self.need_payload)
+        torques = None
+        if tau_rows is not None and self.torque_rows is not None:
+            torques = (tau_rows, *self.torque_rows)
+        worst, worst_pl = self.model.worst(c, self.curves(X), inv_ea, inv_ei, self.need_payload,
+                                           torques=torques)
         acc, cols = self.accuracy, []
         if acc.max_deviation_m is not None:
             cols.append(worst / acc.max_deviation_m - 1)

@@ -109,9 +109,13 @@ class PopulationEvaluator:
         n_cc = aug.shape[1]
         self.gram = np.zeros((2, n, n_cc, n_cc))                  # moving, rest
         self.h, self.q2 = np.zeros((2, n, n_cc)), np.zeros((2, n))
+        row_of, row_sign = np.zeros((n_t, n), dtype=np.int64), np.ones((n_t, n))
         for j in range(n):
             mov, rst = np.flatnonzero(~rest[:, j]), np.flatnonzero(rest[:, j])
             k, r = mov.size, rst.size
+            # where sample t of joint j sits in the rows, and its sign (for the accuracy model)
+            row_of[mov, j], row_sign[mov, j] = np.arange(k), sign[mov, j]
+            row_of[rst, j] = k + np.arange(r)
             # moving rows times sign(qd); rest rows twice, with + and - sign; zero padding
             m[j, :k] = sign[mov, j, None] * phi_c[mov, j]
             m[j, k:k + r], m[j, k + r:k + 2 * r] = phi_c[rst, j], -phi_c[rst, j]
@@ -140,7 +144,8 @@ class PopulationEvaluator:
                 self.wrench.append(np.ascontiguousarray(comp, dtype=dtype))  # 4 x N x n_cc
         self.accuracy = None
         if settings.accuracy is not None or Objective.DEFLECTION in settings.objectives:
-            self.accuracy = AccuracyEvaluator(stack, space, settings, aug)
+            self.accuracy = AccuracyEvaluator(stack, space, settings, aug,
+                                              torque_rows=(row_of, row_sign))
         self.names = constraint_names(space, self.stress)
         if radius_limits is not None:
             self.names = self.names + radius_limits.names
@@ -177,6 +182,8 @@ class PopulationEvaluator:
         cd = c.astype(self.dtype)
         r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
         tau = (self.m @ cd).reshape(n, rows, p)               # all joints, samples, designs
+        # the accuracy model reads the output torques before tau is changed in place below
+        acc = self.accuracy(X, c, tubes, tau) if self.accuracy is not None else None
         out_peak = np.maximum(tau.max(axis=1), -tau.min(axis=1))
         ss_out = np.einsum("ip,jik,kp->jp", c, self.gram_out, c, optimize=True)
         tau += self.qdd_s * jr.astype(self.dtype)[:, None, :]  # + reflected rotor inertia
@@ -211,8 +218,8 @@ class PopulationEvaluator:
         if self.radius_limits is not None:
             g = np.hstack([g, self.radius_limits.constraints(tubes["R"])])
         deflection = None
-        if self.accuracy is not None:
-            g_acc, deflection = self.accuracy(X, c, tubes)
+        if acc is not None:
+            g_acc, deflection = acc
             g = np.hstack([g, g_acc])
         return sp.total_mass(X, drives, tubes), energy, g, deflection
 

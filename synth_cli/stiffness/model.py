@@ -169,10 +169,13 @@ class ToolDeflection:
                     link_pl = np.zeros_like(link)
         return Deflection(gear, link, gear_pl, link_pl, tau)
 
-    def worst(self, c, curves, inv_ea, inv_ei, payload: bool = False, block: int = 128):
+    def worst(self, c, curves, inv_ea, inv_ei, payload: bool = False, block: int = 128,
+              torques=None):
         """max over samples of |dx_total| and (payload=True) of |dx_payload|, (P,) each: the
         same arithmetic as `evaluate`, sample block by sample block so the working arrays stay
-        in cache (the loop-3 path)."""
+        in cache (the loop-3 path). torques: optional (rows (n, R, P), row_of (N, n), row_sign
+        (N, n)), the joint torques already formed elsewhere: tau[t, j] = row_sign[t, j]
+        rows[j, row_of[t, j]] (gathered instead of a second product)."""
         n_t, n = self.n_samples, self.n
         p = c.shape[1]
         cd = np.asarray(c, dtype=self.dtype)
@@ -188,7 +191,12 @@ class ToolDeflection:
         for a in range(0, n_t, block):
             b = min(a + block, n_t)
             k = b - a
-            tau = (phi[a:b].reshape(-1, self.n_cc) @ cd).reshape(k, n, p)
+            if torques is None:
+                tau = (phi[a:b].reshape(-1, self.n_cc) @ cd).reshape(k, n, p)
+            else:
+                rows, row_of, row_sign = torques
+                tau = rows[np.arange(n)[None, :], row_of[a:b]]          # k x n x P
+                tau *= row_sign[a:b, :, None].astype(self.dtype)
             dq = twist_from(tau, coef)
             jv = self.jv[a:b]
             dx = (q_all[a:b].reshape(3 * k, -1) @ rhs).reshape(k, 3, p)

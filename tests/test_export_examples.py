@@ -39,11 +39,8 @@ def check_tool_frame_on_the_trajectory(path):
             pin.framesForwardKinematics(model, data, q)
             pos.append(data.oMf[fid].translation.copy())
             rot.append(data.oMf[fid].rotation.copy())
-        # 2T1R: x, y are the task coordinates; the plane's height is free (self-collision
-        # avoidance may stack the links at different heights)
-        cols = [0, 1] if json.loads(r.task_text)["dof"] == "2T1R" else [0, 1, 2]
-        np.testing.assert_allclose(np.array(pos)[:, cols], r.trajectory["position"][:, cols],
-                                   atol=1e-8, err_msg=s.name)
+        np.testing.assert_allclose(np.array(pos), r.trajectory["position"], atol=1e-8,
+                                   err_msg=s.name)
         np.testing.assert_allclose(np.array(rot), r.trajectory["rotation"], atol=1e-8,
                                    err_msg=s.name)
 

@@ -197,6 +197,8 @@ def check_trajectory(problem, kin: BatchKinematics, rho, q, qd, js, sign: int,
     shift = np.zeros(problem.n) if shift is None else shift
     p, rot, _ = kin.pose_jacobian(q + shift, rho)
     e_pos, e_rot = pose_errors(problem, p, rot, traj.position_m, traj.rotation)
+    if problem.dof is TaskDoF.PLANAR:  # z is no task row: the tool point on the plane too
+        e_pos = np.hypot(e_pos, p[:, 2] - traj.position_m[:, 2])
     sv = np.linalg.svd(js, compute_uv=False)
     cond = sv[:, 0] / np.maximum(sv[:, -1], 1e-300)
     margin = np.minimum(q - problem.q_lo, problem.q_hi - q).min()

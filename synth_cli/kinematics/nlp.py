@@ -35,6 +35,7 @@ from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
 from .clearance import keypoint_clearance
 from .nominal import NominalLinks, nominal_delta
+from .plane import ToolPlane, tool_plane
 from .toolframe import UP, heading_axis, tool_placement
 
 CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction of the limit
@@ -161,6 +162,17 @@ class Loop2Problem:
         _, t_ee = self.model.fk(s.q, s.rho)
         return ca.Function("kin", [s.q, s.rho], [t_ee[:3, 3], ca.reshape(t_ee[:3, :3], 9, 1),
                                                  self.model.jacobian(s.q, s.rho)])
+
+    @cached_property
+    def plane(self) -> ToolPlane | None:
+        """2T1R: the tool height as an affine function of rho and the task plane's height
+        (kinematics/plane.py); None for 3T1R/3T3R (their z is a task row) and for a 2T1R
+        chain whose height does not depend on rho."""
+        if self.dof is not TaskDoF.PLANAR:
+            return None
+        s = self.model.sym  # the task plane: z = 0 (task/schema.py)
+        return tool_plane(self.kin, s.q, s.rho, self.rho_lo, self.rho_hi,
+                          float(self.traj.position_m[0, 2]), self.q_lo, self.q_hi)
 
     @cached_property
     def jdq(self) -> ca.Function:
@@ -350,7 +362,8 @@ class Loop2Problem:
     @cached_property
     def _linear(self) -> ca.DM:
         """The linear constraints as a constant matrix A (g_lin = A x): the Hermite step defect
-        between consecutive keypoints, then each keypoint's q - c (travel windows)."""
+        between consecutive keypoints, then each keypoint's q - c (travel windows), then for
+        2T1R the tool height a . rho / L (one row, `plane`)."""
         x = ca.SX.sym("x", self.nx)
         qs, qds, qdds, _ = self.split(x)
         centre = x[self.chain.n_rho:self.chain.n_rho + self.n]
@@ -360,6 +373,9 @@ class Loop2Problem:
             steps.append(qs[k] - qs[k - 1] - dt / 2 * (qds[k - 1] + qds[k])
                          - dt**2 / 12 * (qdds[k - 1] - qdds[k]))
         lin = ca.vertcat(*steps, *[qk - centre for qk in qs])
+        if self.plane is not None:
+            lin = ca.vertcat(lin, ca.dot(ca.DM(self.plane.a), x[:self.chain.n_rho])
+                             / self.length_m)
         return ca.DM(ca.Function("lin", [x], [ca.jacobian(lin, x)])(np.zeros(self.nx)))
 
     @property
@@ -459,12 +475,13 @@ class Loop2Problem:
                                            ["x", "p", "lam_f", "lam_g"],
                                            ["triu_hess_gamma_x_x"])
         half = self.half_range
+        plane = [] if self.plane is None else [self.plane.rhs / self.length_m]
         lbg = np.concatenate([np.zeros(m * neq),
                               np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),
                               np.full(m, self.mu_min), np.full(n * (m - 1), -BRANCH_STEP),
-                              np.tile(-half, m), np.zeros(m * self.n_clearance)])
+                              np.tile(-half, m), plane, np.zeros(m * self.n_clearance)])
         ubg = np.concatenate([np.zeros(m * neq), np.full(2 * m, np.inf),
-                              np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m),
+                              np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m), plane,
                               np.full(m * self.n_clearance, np.inf)])
         assert lbg.size == g.numel() == m * (neq + 2 + self.n_clearance) + n_lin
         spec = {"x": x, "p": p, "f": f, "g": g}

@@ -6,7 +6,9 @@ with qd, qdd from the Jacobian. Batched over many samples at once. A start is sc
 reaches every keypoint, keeps one sign of det J and fits each joint's travel range; screened
 starts are ranked by how far they miss the conditioning and step bounds. A start whose bodies
 come closer than the safety distance at a keypoint (self-collision, obstacles, floor,
-installation space; exact distances from `synth_cli.bodies`) is not screened.
+installation space; exact distances from `synth_cli.bodies`) is not screened. For 2T1R the
+sampled rho is projected onto the tool-height row (kinematics/plane.py), so every start has
+its tool point on the task plane.
 """
 
 from __future__ import annotations
@@ -42,6 +44,8 @@ def _sample(problem: Loop2Problem, rng: np.random.Generator, count: int):
         k = problem.chain.params.index("base_yaw")
         lo[k], hi[k] = -math.pi, math.pi
     rho = lo + (hi - lo) * rng.random((count, len(lo)))
+    if problem.plane is not None:  # 2T1R: the tool point on the task plane
+        rho = problem.plane.project(rho, lo, hi)
     q = problem.q_lo + (problem.q_hi - problem.q_lo) * rng.random((count, problem.n))
     return rho, q
 
@@ -137,6 +141,9 @@ def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.
         drawn += batch
         hard, soft, sign = _violation(problem, q, qd, qdd, err, det, mu)
         hard = hard + 10 * _collision(problem, rho, q)
+        if problem.plane is not None:  # the plane out of reach inside the bounds
+            off = problem.plane.violation(rho)
+            hard = hard + np.where(off > 1e-9, off, 0.0)
         for i in range(batch):
             screened = bool(hard[i] == 0)
             start = Start(rho[i], centre[i], q[i], qd[i], qdd[i], int(sign[i]) or 1, screened,

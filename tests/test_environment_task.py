@@ -93,3 +93,14 @@ def test_bad_environment_one_line_exit_2(tmp_path, capsys, env, bodies, needle):
         assert code == 2 and len(lines) == 1 and needle in lines[0], err
         assert lines[0].startswith("synth: error:")
     assert not out.exists()
+
+
+def test_check_describes_the_environment(tmp_path, capsys):
+    assert main(["check", str(_task(tmp_path, ENV))]) == 0
+    out = capsys.readouterr().out
+    assert "obstacle crate: box 0.2 x 0.2 x 0.3 m at (0.45, 0, 0) m" in out
+    assert "floor: solid below z = -0.1 m" in out
+    assert "installation space: vertical cylinder r 1 m" in out
+    assert "self-collision on; safety distance 20 mm" in out
+    assert main(["check", str(_task(tmp_path, name="plain.yaml"))]) == 0
+    assert "environment: none" in capsys.readouterr().out

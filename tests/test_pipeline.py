@@ -389,3 +389,21 @@ def test_stored_clearances_with_the_selected_tubes(reference):
                 d = coal_distance(*capsule(a[k, i], b[k, i], radii[i]),
                                   *capsule(a[k, j], b[k, j], radii[j]))
                 assert d >= safety - 1e-6
+
+
+def test_show_lists_the_tightest_clearances(reference, capsys):
+    r = ResultsReader(reference)
+    name = [n for n, s, _ in r.ranking if s == Status.OK.value][0]
+    s = r.structure(name)
+    assert main(["show", str(reference), "--structure", name]) == 0
+    out = capsys.readouterr().out
+    k = int(np.argmin(s.clearance_min_m))
+    body, other = s.clearance_pairs[k]
+    line = next(x for x in out.splitlines() if "tightest clearances" in x)
+    following = out.splitlines()[out.splitlines().index(line) + 1]
+    assert body in following and other in following
+    assert f"{1000 * s.clearance_min_m[k]:.1f} mm" in following
+    assert main(["show", str(reference), "--structure", name, "--format", "json"]) == 0
+    detail = json.loads(capsys.readouterr().out)
+    assert detail["clearances"][0]["min_clearance_m"] == pytest.approx(s.clearance_min_m[k])
+    assert detail["bodies"] == s.bodies

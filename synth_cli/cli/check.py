@@ -14,6 +14,7 @@ def check(task, structure_names):
     from ..pipeline.job import task_catalogs
     from ..pipeline.run import select_structures
     from ..task import build_trajectory, load_task
+    from ..task.environment import describe
     from ..task.memory import check_memory, parallel_jobs
     from .run import _names
 
@@ -32,3 +33,4 @@ def check(task, structure_names):
                f"{len(cat.linear_drives)} linear drives, "
                f"{len(cat.tubes.outer_diameters_m) * len(cat.tubes.wall_thicknesses_m)} tube "
                f"sizes")
+    click.echo(describe(t))

@@ -55,7 +55,26 @@ def _detail(r) -> dict:
             joints.append(entry)
         out["joints"] = joints
     out.update(parts_detail(r))
+    if r.bodies:
+        out["bodies"] = r.bodies
+    if r.clearance_min_m is not None and len(r.clearance_pairs):
+        order = np.argsort(r.clearance_min_m)
+        out["clearances"] = [{"body": r.clearance_pairs[k][0], "other": r.clearance_pairs[k][1],
+                              "min_clearance_m": float(r.clearance_min_m[k]),
+                              "sample": int(r.clearance_sample[k])} for k in order]
     return out
+
+
+def clearance_lines(detail: dict, count: int = 5) -> list[str]:
+    """The tightest clearances of the final design (smallest first)."""
+    rows = detail.get("clearances", [])
+    if not rows:
+        return []
+    lines = [f"  tightest clearances ({len(rows)} checked pairs, final radii):"]
+    for c in rows[:count]:
+        lines.append(f"    {c['body']:<10} - {c['other']:<24} {1000 * c['min_clearance_m']:8.1f} mm"
+                     f"  at sample {c['sample']}")
+    return lines
 
 
 def _pct(j: dict, key: str) -> str:
@@ -134,6 +153,7 @@ def show(results, fmt, name, pareto):
     if result.accuracy is not None:
         from .show_accuracy import accuracy_lines
         lines += accuracy_lines(result.accuracy)
+    lines += clearance_lines(detail)
     for stage, seconds in detail["timings_s"].items():
         lines.append(f"  time {stage:<20} {seconds:8.3f} s")
     click.echo("\n".join(line for line in lines if line))

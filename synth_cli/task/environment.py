@@ -106,6 +106,11 @@ def parse_bodies(r, value) -> BodySettings:
 def check_trajectory(task, traj) -> None:
     """The installation space contains every trajectory position; the trajectory does not
     start inside an obstacle or below the floor."""
+    with np.errstate(all="ignore"):  # huge coordinates: the comparisons decide, quietly
+        _check_trajectory(task, traj)
+
+
+def _check_trajectory(task, traj) -> None:
     env, where = task.environment, task.source or "task"
     start = np.asarray(traj.position_m[0], dtype=float)
     if env.space is not None:
@@ -122,3 +127,37 @@ def check_trajectory(task, traj) -> None:
     if env.floor_z_m is not None and start[2] < env.floor_z_m:
         raise ConfigError(f"{where}: environment.floor_z_m: the trajectory starts "
                           f"{env.floor_z_m - start[2]:.3f} m below the floor")
+
+
+def describe(task) -> str:
+    """Lines for `synth check`: the environment and the bodies."""
+    env, b = task.environment, task.bodies
+    lines = []
+    if env.empty:
+        lines.append("  environment: none (no obstacles, floor or installation space)")
+    else:
+        for ob in env.obstacles:
+            size = " x ".join(f"{v:.3g}" for v in ob.size_m)
+            what = {"box": "box", "cylinder": "cylinder r x length", "sphere": "sphere r"}
+            lines.append(f"  obstacle {ob.name}: {what[ob.kind.value]} {size} m at "
+                         f"({', '.join(f'{v:.3g}' for v in ob.position_m)}) m")
+        if env.floor_z_m is not None:
+            lines.append(f"  floor: solid below z = {env.floor_z_m:.3g} m")
+        sp = env.space
+        if sp is not None and sp.kind.value == "box":
+            lines.append(f"  installation space: box {' x '.join(f'{v:.3g}' for v in sp.size_m)}"
+                         f" m centred at ({', '.join(f'{v:.3g}' for v in sp.position_m)}) m, "
+                         f"yaw {sp.yaw_rad:.3g} rad")
+        elif sp is not None:
+            lines.append(f"  installation space: vertical cylinder r {sp.radius_m:.3g} m about "
+                         f"({sp.position_m[0]:.3g}, {sp.position_m[1]:.3g}), z in "
+                         f"[{sp.z_range_m[0]:.3g}, {sp.z_range_m[1]:.3g}] m")
+    extra = [f"tool {1000 * b.tool_radius_m:.0f} mm" if b.tool_radius_m else "",
+             f"payload {1000 * b.payload_radius_m:.0f} mm" if b.payload_radius_m else "",
+             f"drives {1000 * b.drive_radius_m:.0f} x {1000 * b.drive_length_m:.0f} mm"
+             if b.drive_radius_m else ""]
+    lines.append(f"  bodies: link radius {1000 * b.link_radius_m:.0f} mm"
+                 + "".join(f", {e}" for e in extra if e)
+                 + f"; self-collision {'on' if b.self_collision else 'off'}; safety distance "
+                 f"{1000 * env.safety_distance_m:.0f} mm")
+    return "\n".join(lines)

@@ -145,6 +145,10 @@ class RobotBodies:
         """Clearance (surface distance; negative: penetration) of every checked pair at
         every sample: the self-collision pairs, every body against every obstacle, every
         moving body against the floor and the boundary of the installation space."""
+        with np.errstate(all="ignore"):  # non-finite configurations give non-finite values
+            return self._clearances(a, b, env, radii)
+
+    def _clearances(self, a, b, env, radii) -> "Clearances":
         r = self.radii if radii is None else np.asarray(radii, float)
         labels, values = [], []
         for i, k in self.self_pairs:

@@ -5,6 +5,7 @@ self-collision avoidance stacks the links (d != 0)."""
 from __future__ import annotations
 
 import dataclasses
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -83,11 +84,17 @@ def _synthesize(task, traj, name):
     return synthesize(structure, task, np.random.default_rng([task.seed, 9]), trajectory=traj)
 
 
+@functools.lru_cache(maxsize=None)
+def _example_result(name):
+    """Loop 2 of one structure on the planar example task (shared by the tests below)."""
+    return _synthesize(*_planar(), name)
+
+
 def test_the_loop2_optimum_keeps_the_tool_on_the_plane():
     """S3PRR1 of the planar example: before the row its optimum put the tool point 0.060 m
     off the plane (d2 + d3 free); now z = 0 on every sample of every candidate."""
-    task, traj = _planar()
-    result = _synthesize(task, traj, "S3PRR1")
+    _, traj = _planar()
+    result = _example_result("S3PRR1")
     assert result.feasible, result.reason
     for cand in result.candidates:
         _tool_on_the_trajectory(traj, cand)
@@ -105,3 +112,25 @@ def test_stacked_links_keep_the_tool_on_the_plane():
         d = dict(cand.rho)
         assert d["d1"] >= 0.05 - 1e-8 and d["d1"] == pytest.approx(d["d3"], abs=1e-9)
         _tool_on_the_trajectory(traj, cand)
+
+
+def test_the_full_trajectory_check_counts_the_tool_height():
+    """The S3PRR1 optimum with d2 moved by 1 mm (x, y and the heading unchanged: d is along
+    the parallel z axes) fails the final check with a 1 mm pose error."""
+    from synth_cli.kinematics.ik import BatchKinematics, check_trajectory, rates
+
+    _, traj = _planar()
+    cand = _example_result("S3PRR1").candidates[0]
+    problem = _problem("S3PRR1")
+    kin = BatchKinematics(problem)
+    shift = np.array([c.offset - p.offset if isinstance(p.offset, float) else 0.0
+                      for c, p in zip(cand.chain.joints, problem.chain.joints)])
+    rho = cand.rho_vector.copy()
+    _, _, js = rates(problem, kin, cand.q + shift, rho, traj.twist, traj.twist_rate)
+    sign = cand.start.det_sign
+    ok = check_trajectory(problem, kin, rho, cand.q, cand.qd, js, sign, shift)
+    assert ok.ok and ok.max_position_error_m < 1e-8, ok.reason
+    rho[problem.chain.params.index("d2")] += 1e-3
+    off = check_trajectory(problem, kin, rho, cand.q, cand.qd, js, sign, shift)
+    assert not off.ok and "inverse kinematics fails" in off.reason
+    assert off.max_position_error_m == pytest.approx(1e-3, rel=1e-9)

@@ -68,10 +68,11 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
     if not any(r.status.converged for r, _ in runs):
         if warm_start:
             log.info("%s: no warm start converged, random multistart", structure.name)
-        starts, drawn = generate_starts(problem, kin, rng, task.solver.starts)
+        starts, drawn = generate_starts(problem, kin, rng, task.solver.starts,
+                                        task.solver.fallback_starts)
         if not starts and not runs:
             return result(ResultStatus.INFEASIBLE, f"no start among {drawn} random designs "
-                          f"reaches the first keypoint (trajectory out of reach?)")
+                          f"reaches every keypoint inside the limits")
         runs += solve(starts)
     records = [r for r, _ in runs]
     converged = sorted((run for run in runs if run[0].status.converged),

@@ -23,7 +23,6 @@ from .ik import BatchKinematics, newton, rates
 from .nlp import BRANCH_STEP, Loop2Problem
 
 ROUNDS = 3
-FALLBACK_STARTS = 2  # unscreened starts tried when no start passes the screening
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,10 +127,10 @@ def _collision(problem: Loop2Problem, rho, q) -> np.ndarray:
 
 
 def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator,
-                    count: int) -> tuple[list[Start], int]:
+                    count: int, fallback: int = 0) -> tuple[list[Start], int]:
     """Up to `count` screened starts and the number of samples drawn. Sampling goes on in
     rounds until 2 x count starts pass (or ROUNDS are done); the `count` with the smallest soft
-    violation are used. When none passes, the FALLBACK_STARTS least-violating, unscreened."""
+    violation are used. When none passes, the `fallback` least-violating, unscreened."""
     batch = max(32, 8 * count)
     good: list[Start] = []
     spare: list[Start] = []
@@ -156,7 +155,7 @@ def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.
         return good[:count], drawn
     spare = [s for s in spare if np.isfinite(s.violation)]
     spare.sort(key=lambda s: s.violation)
-    return spare[:FALLBACK_STARTS], drawn
+    return spare[:fallback], drawn
 
 
 def warm_starts(problem: Loop2Problem, candidates) -> list[Start]:

@@ -117,6 +117,10 @@ class SolverSettings:
     tol: float = 1e-6
     constr_viol_tol: float = 1e-8
     hessian: Hessian = Hessian.EXACT
+    # unscreened starts IPOPT tries when no sampled design reaches every keypoint inside the
+    # limits; 0: such a structure is infeasible at once (in two full 3T3R runs these starts
+    # never gave a feasible structure, 0 of 98, and cost ~360 s of CPU)
+    fallback_starts: int = 0
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,163 @@
+"""Cheap-infeasibility and early-stop policies of the loop-2 multistart, measured on one run
+(not a test).
+
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/multistart_policies.py \
+        --task tasks/handling_3t3r.yaml --limit 40 --json /tmp/policies.json
+
+Every structure (as in benchmarks/loop2.py: the hand-made one plus `--limit` evenly spaced
+enumerated ones) is solved once with every start (fallback starts included: `fallback_starts:
+2`, as before they were switched off). The IPOPT runs are recorded in order; each policy is
+then replayed on the records, so all policies are compared on the same runs:
+
+- `no-fallback`: a structure whose starts are all unscreened is infeasible without IPOPT;
+- `same-failure-F`: stop when the first F starts all failed with the same IPOPT status;
+- `distinct-K`: stop once K distinct converged optima (objectives 1e-4 apart) were found.
+
+A replayed structure is feasible when a start inside its prefix produced one of the final
+candidates (conservative: an optimum outside the final K is not counted), its best objective
+the best candidate inside the prefix. CPU per start: `time.process_time` around the solver.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from loop2 import structures_for  # noqa: E402
+
+from synth_cli.kinematics import multistart, synthesize  # noqa: E402
+from synth_cli.task import build_trajectory, load_task  # noqa: E402
+
+DISTINCT = 1e-4
+
+
+def record_runs(task_path: Path, limit: int | None) -> list[dict]:
+    task = load_task(task_path)
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, fallback_starts=2))
+    traj = build_trajectory(task)
+    cpu: list[float] = []
+    real = multistart.cached_problem
+
+    def timed_problem(*args):
+        problem, kin, build_s = real(*args)
+        solver = problem.nlp[0]
+
+        class Timed:
+            def __call__(self, **kw):
+                t0 = time.process_time()
+                out = solver(**kw)
+                cpu.append(time.process_time() - t0)
+                return out
+
+            def stats(self):
+                return solver.stats()
+        problem.__dict__["nlp"] = (Timed(), *problem.nlp[1:])
+        return problem, kin, build_s
+    multistart.cached_problem = timed_problem
+    rows = []
+    for i, structure in enumerate(structures_for(task.dof, limit)):
+        cpu.clear()
+        t0 = time.process_time()
+        res = synthesize(structure, task, np.random.default_rng([task.seed, i]), trajectory=traj)
+        total = time.process_time() - t0
+        cands = [c.objectives.total for c in res.candidates]
+        starts = [{"status": s.status.value, "converged": s.status.converged,
+                   "objective": s.objective, "screened": s.screened, "iterations": s.iterations,
+                   "cpu_s": c} for s, c in zip(res.starts, list(cpu))]
+        rows.append({"structure": structure.name, "feasible": res.feasible,
+                     "candidates": cands, "starts": starts, "cpu_s": total})
+        print(f"  {structure.name:<14} {total:6.2f} s cpu  feasible={res.feasible} "
+              f"{''.join('+' if s['converged'] else '-' for s in starts)}"
+              + ("" if not starts or starts[0]["screened"] else " (fallback)"), flush=True)
+    multistart.cached_problem = real
+    return rows
+
+
+def _produces_candidate(start, cands) -> float | None:
+    if not start["converged"]:
+        return None
+    for c in cands:
+        if abs(start["objective"] - c) <= 1e-9 * (1 + abs(c)):
+            return c
+    return None
+
+
+def replay(row: dict, policy: str) -> tuple[bool, float | None, float]:
+    """(feasible, best objective, IPOPT CPU s spent) of `row` under `policy`."""
+    starts, cands = row["starts"], row["candidates"]
+    if policy == "no-fallback" and starts and not starts[0]["screened"]:
+        return False, None, 0.0
+    stop = len(starts)
+    if policy.startswith("same-failure-"):
+        f = int(policy.rsplit("-", 1)[1])
+        head = starts[:f]
+        if len(head) == f and not any(s["converged"] for s in head) \
+                and len({s["status"] for s in head}) == 1:
+            stop = f
+    elif policy.startswith("distinct-"):
+        k, seen = int(policy.rsplit("-", 1)[1]), []
+        for j, s in enumerate(starts):
+            if s["converged"] and not any(abs(s["objective"] - v) <= DISTINCT * (1 + abs(v))
+                                          for v in seen):
+                seen.append(s["objective"])
+                if len(seen) == k:
+                    stop = j + 1
+                    break
+    prefix = starts[:stop]
+    found = [c for c in (_produces_candidate(s, cands) for s in prefix) if c is not None]
+    return bool(found), (min(found) if found else None), sum(s["cpu_s"] for s in prefix)
+
+
+POLICIES = ["all", "no-fallback", "same-failure-2", "same-failure-3", "same-failure-4",
+            "distinct-2", "distinct-3", "distinct-4"]
+
+
+def summarize(rows: list[dict]) -> dict:
+    out = {}
+    base = {r["structure"]: replay(r, "all") for r in rows}
+    for policy in POLICIES:
+        agree = worse = 0
+        worst = 0.0
+        spent = 0.0
+        for r in rows:
+            feas, best, cpu = replay(r, policy)
+            spent += cpu
+            b_feas, b_best, _ = base[r["structure"]]
+            agree += feas == b_feas
+            if feas and b_feas and best > b_best * (1 + 1e-9):
+                worse += 1
+                worst = max(worst, (best - b_best) / abs(b_best))
+        out[policy] = {"status_agree": agree, "structures": len(rows),
+                       "best_worse": worse, "worst_rel": worst, "ipopt_cpu_s": spent}
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task", action="append", required=True)
+    parser.add_argument("--limit", type=int, default=None)
+    parser.add_argument("--json", type=Path)
+    args = parser.parse_args()
+    out = []
+    for task in args.task:
+        print(f"== {task}", flush=True)
+        rows = record_runs(Path(task), args.limit)
+        summary = summarize(rows)
+        for policy, s in summary.items():
+            print(f"  {policy:<15} status {s['status_agree']}/{s['structures']}, best worse "
+                  f"{s['best_worse']} (max {s['worst_rel']:.2e}), IPOPT CPU "
+                  f"{s['ipopt_cpu_s']:.1f} s", flush=True)
+        out.append({"task": task, "summary": summary, "rows": rows})
+    if args.json:
+        args.json.write_text(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()

@@ -101,13 +101,13 @@ def run_task(path: Path, limit: int | None, names: list[str] | None, rounds: int
     for i, structure in enumerate(structures_for(task.dof, limit)):
         if names and structure.name not in names:
             continue
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = synthesize(structure, task, np.random.default_rng([task.seed, i]),
                             trajectory=traj)
-        elapsed = time.perf_counter() - t0
+        elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
         warm = later_rounds(structure, task, traj, result, rounds) if rounds > 1 else {}
         best = result.candidates[0].objectives if result.candidates else None
-        rows.append({"structure": structure.name, "time_s": elapsed,
+        rows.append({"structure": structure.name, "time_s": elapsed, "cpu_s": cpu,
                      "build_s": result.build_time_s, "status": result.status.value,
                      "converged": sum(s.status.converged for s in result.starts),
                      "starts": len(result.starts), "candidates": len(result.candidates),
@@ -121,23 +121,27 @@ def run_task(path: Path, limit: int | None, names: list[str] | None, rounds: int
                  f"{r['iterations']}" + (f", {r['warm_fallbacks']} fallbacks"
                                          if r["warm_fallbacks"] else "")
                  if warm and result.feasible else "")
-        print(f"  {r['structure']:<14} {r['time_s']:6.2f} s (build {r['build_s']:4.2f})"
+        print(f"  {r['structure']:<14} {r['time_s']:6.2f} s, cpu {r['cpu_s']:6.2f} s "
+              f"(build {r['build_s']:4.2f})"
               f"  {r['status']:<10} {r['converged']}/{r['starts']} converged, "
               f"{r['candidates']} candidates"
               + (f", best {r['best_total']:.4f}" if best else f": {r['reason']}") + later,
               flush=True)
     times = [r["time_s"] for r in rows]
+    cpus = [r["cpu_s"] for r in rows]
     summary = {"task": task.name, "dof": task.dof.value, "structures": len(rows),
                "feasible": sum(r["status"] == "feasible" for r in rows),
                "median_s": statistics.median(times), "max_s": max(times),
-               "total_s": sum(times)}
+               "total_s": sum(times), "cpu_median_s": statistics.median(cpus),
+               "cpu_total_s": sum(cpus)}
     warm_times = [r["warm_s"] for r in rows if r.get("warm_best")]
     if warm_times:
         summary.update(warm_median_s=statistics.median(warm_times), warm_max_s=max(warm_times),
                        warm_total_s=sum(warm_times))
     print(f"{task.name}: {summary['feasible']}/{summary['structures']} feasible, median "
           f"{summary['median_s']:.2f} s, max {summary['max_s']:.2f} s, total "
-          f"{summary['total_s']:.1f} s" + (
+          f"{summary['total_s']:.1f} s; cpu median {summary['cpu_median_s']:.2f} s, total "
+          f"{summary['cpu_total_s']:.1f} s" + (
               f"; rounds 2-{rounds} (feasible ones) median {summary['warm_median_s']:.2f} s, "
               f"max {summary['warm_max_s']:.2f} s, total {summary['warm_total_s']:.1f} s"
               if warm_times else ""), flush=True)

@@ -17,6 +17,7 @@ COMMANDS = {
     "structures": "synth_cli.cli.structures:structures",
     "bench": "synth_cli.cli.bench:bench",
     "run": "synth_cli.cli.run:run",
+    "prepare": "synth_cli.cli.prepare:prepare",
     "check": "synth_cli.cli.check:check",
     "show": "synth_cli.cli.show:show",
     "plot": "synth_cli.cli.plot:plot",

@@ -34,6 +34,7 @@ from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
 from .clearance import keypoint_clearance
+from .kernels import kernels
 from .nominal import NominalLinks, nominal_delta
 from .plane import ToolPlane, tool_plane
 from .toolframe import UP, heading_axis, tool_placement
@@ -195,15 +196,15 @@ class Loop2Problem:
     # NLP's sparse Jacobian and Hessian. IPOPT gets these as grad_f, jac_g and hess_lag: the
     # same derivatives as CasADi's own SX NLP (which colours the whole Hessian symbolically:
     # 3.7 s and 3.3 M instructions for a 6R), for a build of about 0.1 s.
-    def _keypoint_terms(self, q, qd, qdd, rho, sign, data, delta):
+    def _keypoint_terms(self, q, qd, qdd, rho, sign, data, delta, tk: "TaskInputs"):
         """One keypoint's equalities, orientation measure, conditioning measure mu, model
         torques and condition index; `data` = (position, rotation 3 x 3, twist, twist rate)
-        of the keypoint (numbers or symbols)."""
+        of the keypoint, `tk` the task's quantities (numbers or symbols)."""
         rows, nt = self.rows, self.n_trans
         pos, rd, twist, twist_rate = data
         p, r9, jac = self.kin(q, rho)
         rot = ca.reshape(r9, 3, 3)
-        eq = [(p - pos)[:nt] / self.length_m]
+        eq = [(p - pos)[:nt] / tk.length]
         if self.dof is TaskDoF.GENERAL:
             re = rd.T @ rot
             tr = re[0, 0] + re[1, 1] + re[2, 2]
@@ -211,31 +212,44 @@ class Loop2Problem:
                                  re[1, 0] - re[0, 1]) / (1 + tr))
             ori = tr  # >= 0
         else:
-            x, xd = rot @ ca.DM(self.heading_axis), rd[:, 0]
+            x, xd = rot @ tk.heading, rd[:, 0]
             c = ca.dot(x, xd)
             eq.append((xd[0] * x[1] - xd[1] * x[0]) / (1 + c))
             ori = c  # >= -1/2
-        js = ca.diag(ca.DM(self.row_scale)) @ jac[rows, :]
+        scale = ca.vertcat(*([1 / tk.length] * nt + [1.0] * (self.n - nt)))
+        js = ca.diag(scale) @ jac[rows, :]
         jdqd = self.jdq(q, qd, rho)[rows]
-        scale = ca.DM(self.row_scale)
-        eq.append((js @ qd - scale * twist[rows]) / self.v_ref)
-        eq.append((js @ qdd + scale * jdqd - scale * twist_rate[rows]) / self.a_ref)
+        eq.append((js @ qd - scale * twist[rows]) / tk.v_ref)
+        eq.append((js @ qdd + scale * jdqd - scale * twist_rate[rows]) / tk.a_ref)
         n = self.n
         fro2 = ca.sumsqr(js) / n
         det = determinant(js)
         mu = sign * det / fro2 ** (n / 2)
         cond_index = fro2 / (det**2) ** (1.0 / n)
-        tau = self.model.invdyn(q, qd, qdd, rho, ca.DM(self.task.gravity_m_s2), delta)
+        tau = self.model.invdyn(q, qd, qdd, rho, tk.gravity, delta)
         return ca.vertcat(*eq), ori, mu, tau, cond_index
 
     def parameters(self, links: NominalLinks, sign: int) -> np.ndarray:
         """The NLP's p: the determinant sign, then the nominal link model."""
         return np.concatenate([[float(sign)], links.vector(self.n)])
 
-    def _delta(self, rho, centre, links):
-        pay = self.task.payload
-        return nominal_delta(self.chain, rho, pay.mass_kg, pay.com_m, pay.inertia_kgm2, links,
-                             travel_shift=centre - ca.DM((self.q_lo + self.q_hi) / 2))
+    def _delta(self, rho, centre, links, tk: "TaskInputs"):
+        return nominal_delta(self.chain, rho, tk.mass, tk.com, tk.inertia, links,
+                             travel_shift=centre - tk.q_mid)
+
+    @cached_property
+    def task_inputs(self) -> np.ndarray:
+        """The keypoint functions' `task` input (`TaskInputs` layout): every quantity of the
+        task they depend on, so that they depend on the chain only and one compiled set serves
+        every task of that chain."""
+        t, w, m, n = self.task, self.task.objective, self.m, self.n
+        ic = np.asarray(t.payload.inertia_kgm2, dtype=float)
+        heading = self.heading_axis if self.dof is not TaskDoF.GENERAL else np.zeros(3)
+        return np.concatenate([
+            [self.length_m, self.v_ref, self.a_ref, w.effort_reference_nm], t.gravity_m_s2,
+            [t.payload.mass_kg], t.payload.com_m, ic[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]],
+            heading, (self.q_lo + self.q_hi) / 2,
+            [w.effort / (m * n), w.joint_velocity / (m * n), w.condition / m]]).astype(float)
 
     @cached_property
     def keypoint_data(self) -> np.ndarray:
@@ -246,32 +260,29 @@ class Loop2Problem:
 
     @cached_property
     def _local(self) -> dict[str, ca.Function]:
-        """SX functions of one keypoint, inputs (rc = [rho, c], block, data, sign, links):
+        """SX functions of one keypoint, inputs (rc = [rho, c], block, data, sign, links, task):
         g (equalities, orientation, mu), its Jacobian in z = [rc, block], the keypoint's
         objective part and gradient, the triangle of the Lagrangian's Hessian (extra inputs
         lam, sigma), and the reported terms (model tau^2, qd^2, condition index)."""
-        n, nr, m = self.n, self.chain.n_rho, self.m
-        w, t_ref = self.task.objective, self.task.objective.effort_reference_nm
+        n, nr = self.n, self.chain.n_rho
         rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
         data, sign, links = ca.SX.sym("data", 24), ca.SX.sym("sign"), ca.SX.sym("links", 2 * n)
+        task = ca.SX.sym("task", TaskInputs.size(n))
+        tk = TaskInputs.of(task, n)
         rho, centre = rc[:nr], rc[nr:]
-        q, qd = blk[:n], self.v_ref * blk[n:2 * n]
-        qdd, tau = self.a_ref * blk[2 * n:3 * n], t_ref * blk[3 * n:]
+        q, qd = blk[:n], tk.v_ref * blk[n:2 * n]
+        qdd, tau = tk.a_ref * blk[2 * n:3 * n], tk.t_ref * blk[3 * n:]
         kp = (data[:3], ca.reshape(data[3:12], 3, 3), data[12:18], data[18:24])
         e, ori, mu, tau_model, ci = self._keypoint_terms(q, qd, qdd, rho, sign, kp,
-                                                         self._delta(rho, centre, links))
+                                                         self._delta(rho, centre, links, tk), tk)
         # lifted torques: the Hessian of sum tau^2 through tau(q, ...) is twice as large
-        g = ca.vertcat(e, (tau - tau_model) / t_ref, ori, mu)
-        f = ca.SX(0)
-        if w.effort:
-            f += w.effort * ca.sumsqr(blk[3 * n:]) / (m * n)
-        if w.joint_velocity:
-            f += w.joint_velocity * ca.sumsqr(qd) / (m * n)
-        if w.condition:
-            f += w.condition * ci / m
+        g = ca.vertcat(e, (tau - tau_model) / tk.t_ref, ori, mu)
+        # a zero weight drops its term exactly (the condition index is infinite where det J = 0)
+        f = (tk.c_effort * ca.sumsqr(blk[3 * n:]) + tk.c_velocity * ca.sumsqr(qd)
+             + ca.if_else(tk.c_condition != 0, tk.c_condition * ci, 0))
         z = ca.vertcat(rc, blk)
         lam, sigma = ca.SX.sym("lam", g.numel()), ca.SX.sym("sigma")
-        ins = [rc, blk, data, sign, links]
+        ins = [rc, blk, data, sign, links, task]
         hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), z)[0])
         return {"g": ca.Function("kp_g", ins, [g]),
                 "jac": ca.Function("kp_jac", ins, [g, ca.jacobian(g, z)]),
@@ -398,14 +409,14 @@ class Loop2Problem:
         """(solver, objective-terms function (x, links) -> effort, size, velocity, cond,
         total; lbg, ubg) built once; solver p = `parameters(links, sign)`."""
         n, m, nr = self.n, self.m, self.chain.n_rho
-        nrc, loc = nr + n, self._local
+        nrc, loc = nr + n, kernels(self.chain_key, self._local)
         neq = loc["g"].numel_out(0) - 2
         x, p = ca.MX.sym("x", self.nx), ca.MX.sym("p", 1 + 2 * n)
         rc, blocks = x[:nrc], ca.reshape(x[nrc:], 4 * n, m)
         sign, links = p[0], p[1:]
         data = ca.DM(self.keypoint_data)
-        shared = [True, False, False, True, True]
-        args = [rc, blocks, data, sign, links]
+        shared = [True, False, False, True, True, True]
+        args = [rc, blocks, data, sign, links, ca.DM(self.task_inputs)]
         lin = self._linear
         n_lin = lin.size1()
 
@@ -489,7 +500,7 @@ class Loop2Problem:
         self._spec = (spec, opts)
         link_sym = ca.MX.sym("links", 2 * n)
         tau2, qd2, ci = loc["terms"].map(m, shared, [True, True, True])(
-            rc, blocks, data, 1.0, link_sym)
+            rc, blocks, data, 1.0, link_sym, ca.DM(self.task_inputs))
         size = self._size(x[:nr])
         terms = ca.Function("terms", [x, link_sym], [
             tau2, size, qd2, ci / m, self._objective(tau2, size, qd2, ci)])
@@ -504,6 +515,12 @@ class Loop2Problem:
         spec, opts = self._spec
         return ca.nlpsol(f"loop2_{self.structure.name}_warm", "ipopt", spec,
                          dict(opts, **WARM_IPOPT))
+
+    @property
+    def chain_key(self) -> str:
+        """Names the chain's compiled keypoint functions (the structure's name; the cache
+        key itself is the functions' serialization)."""
+        return self.structure.name
 
     @property
     def exact_hessian(self) -> bool:
@@ -526,8 +543,9 @@ class Loop2Problem:
     def _tau_map(self) -> ca.Function:
         s = self.model.sym
         centre, links = ca.SX.sym("c", self.n), ca.SX.sym("links", 2 * self.n)
-        delta = self._delta(s.rho, centre, links)
-        tau = self.model.invdyn(s.q, s.qd, s.qdd, s.rho, ca.DM(self.task.gravity_m_s2), delta)
+        tk = TaskInputs.of(ca.DM(self.task_inputs), self.n)
+        delta = self._delta(s.rho, centre, links, tk)
+        tau = self.model.invdyn(s.q, s.qd, s.qdd, s.rho, tk.gravity, delta)
         return ca.Function("tau", [s.q, s.qd, s.qdd, s.rho, centre, links], [tau]).map(
             self.m, [False] * 3 + [True] * 3, [False])
 
@@ -557,6 +575,40 @@ class Loop2Problem:
         block_hi = np.concatenate([wide, np.full(3 * self.n, np.inf)])
         return (np.concatenate([self.rho_lo, -c_hi, np.tile(block_lo, self.m)]),
                 np.concatenate([self.rho_hi, c_hi, np.tile(block_hi, self.m)]))
+
+
+@dataclass(frozen=True)
+class TaskInputs:
+    """The parts of the keypoint functions' `task` input (`Loop2Problem.task_inputs`):
+    characteristic length, velocity and acceleration references, torque reference, gravity,
+    payload mass, centre of mass and inertia (xx xy xz yy yz zz), the heading axis (2T1R and
+    3T1R), the joint ranges' mid points and the objective's per-keypoint coefficients."""
+
+    length: object
+    v_ref: object
+    a_ref: object
+    t_ref: object
+    gravity: object
+    mass: object
+    com: object
+    inertia: object  # 3 x 3
+    heading: object
+    q_mid: object
+    c_effort: object
+    c_velocity: object
+    c_condition: object
+
+    @staticmethod
+    def size(n: int) -> int:
+        return 23 + n
+
+    @classmethod
+    def of(cls, v, n: int) -> "TaskInputs":
+        i6 = v[11:17]
+        inertia = ca.vertcat(ca.horzcat(i6[0], i6[1], i6[2]), ca.horzcat(i6[1], i6[3], i6[4]),
+                             ca.horzcat(i6[2], i6[4], i6[5]))
+        return cls(v[0], v[1], v[2], v[3], v[4:7], v[7], v[8:11], inertia, v[17:20],
+                   v[20:20 + n], v[20 + n], v[21 + n], v[22 + n])
 
 
 def determinant(a):

@@ -112,8 +112,10 @@ def nominal_delta(chain: Chain, rho, payload_mass_kg: float, payload_com_m,
         if i < len(segs) - 1:
             d = d + _point(drive[i + 1], s)
         else:  # payload: the end-effector frame is frame n translated by s
-            c = s + ca.DM(payload_com_m)
-            ic = ca.DM(payload_inertia_kgm2)
+            # numbers, or symbols (the loop-2 keypoint functions take the payload as inputs)
+            c = s + (payload_com_m if isinstance(payload_com_m, ca.SX) else ca.DM(payload_com_m))
+            ic = payload_inertia_kgm2 if isinstance(payload_inertia_kgm2, ca.SX) \
+                else ca.DM(payload_inertia_kgm2)
             pl = _point(payload_mass_kg, c)
             d = d + pl + ca.vertcat(ic[0, 0], ic[0, 1], ic[0, 2], ic[1, 1], ic[1, 2], ic[2, 2],
                                     0, 0, 0, 0)

@@ -1,0 +1,102 @@
+"""Loop 2's big per-keypoint functions (the constraint Jacobian and the Lagrangian's Hessian of
+one keypoint), compiled once per chain and reused by every run and task.
+
+The keypoint functions depend on the chain only (`Loop2Problem.task_inputs` carries the task),
+so their shared objects live in the compiled-code cache (`symbolic.codecache`: checksummed
+before every load, bounded, one builder per entry), keyed by the serialized function, the
+flags, the casadi, synth and compiler versions and the CPU. gcc -O1 makes them 10-13x faster
+than CasADi's virtual machine (../shared/reference/loop2-compiled.md); `-ffp-contract=off` and
+no `-march=native` keep every operation as the virtual machine does it, so the results are the
+same bit for bit (tested) and a run gives the same answers with a cold or a warm cache.
+
+`SYNTH_LOOP2_CODEGEN` chooses what a run does: `cached` (default) uses the compiled functions
+present in the cache and the virtual machine otherwise (a first run is not slowed down by
+compiling; `synth prepare TASK` fills the cache ahead of time), `compile` compiles what is
+missing before the structure is solved, `off` never uses compiled code.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import casadi as ca
+
+from ..errors import ConfigError, SolveError
+from ..symbolic.codecache import CodeCache
+from ..symbolic.compiled import _compiler, library_key
+
+log = logging.getLogger(__name__)
+MODES = ("cached", "compile", "off")
+CFLAGS = ("-O1", "-ffp-contract=off", "-fPIC", "-shared")
+COMPILED = ("jac", "hess")
+
+
+def mode() -> str:
+    value = os.environ.get("SYNTH_LOOP2_CODEGEN", "cached").strip().lower() or "cached"
+    if value not in MODES:
+        raise ConfigError(f"SYNTH_LOOP2_CODEGEN: {value!r} is not one of {', '.join(MODES)}")
+    return value
+
+
+def _entry(prefix: str, f: ca.Function) -> tuple[str, str]:
+    """(cache entry name, key) of a keypoint function."""
+    return f"{prefix}_{f.name()}", library_key(f.serialize(), "external", " ".join(CFLAGS))
+
+
+def _build(f: ca.Function, so: Path) -> None:
+    cc = _compiler()
+    with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
+        gen = ca.CodeGenerator(f"{f.name()}.c", {"with_header": False})
+        gen.add(f)
+        gen.generate(tmp + os.sep)
+        proc = subprocess.run([cc, *CFLAGS, f"{f.name()}.c", "-o", "out.so", "-lm"], cwd=tmp,
+                              capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise SolveError(f"compiling {f.name()} failed: {proc.stderr.strip()[:500]}")
+        os.replace(Path(tmp) / "out.so", so)
+
+
+def compile_kernels(prefix: str, local: dict[str, ca.Function],
+                    cache: CodeCache | None = None) -> float:
+    """Compile the missing (or bad) entries of `local` now; -> CPU seconds spent (gcc's)."""
+    cache = cache or CodeCache()
+    spent = 0.0
+    for name in COMPILED:
+        entry, key = _entry(prefix, local[name])
+        if cache.check(entry, key) is None:
+            continue
+        t0 = _children_cpu()
+        cache.get(entry, key, lambda so, f=local[name]: _build(f, so))
+        spent += _children_cpu() - t0
+    return spent
+
+
+def _children_cpu() -> float:
+    t = os.times()
+    return t.children_user + t.children_system
+
+
+def kernels(prefix: str, local: dict[str, ca.Function], how: str | None = None,
+            cache: CodeCache | None = None) -> dict[str, ca.Function]:
+    """`local` with its Jacobian and Hessian replaced by their compiled versions where the mode
+    allows (see the module docstring); same inputs and outputs."""
+    how = how or mode()
+    if how == "off" or _compiler() is None:
+        return local
+    cache = cache or CodeCache()
+    out = dict(local)
+    for name in COMPILED:
+        f = local[name]
+        entry, key = _entry(prefix, f)
+        if how == "cached" and cache.check(entry, key) == "absent":
+            continue
+        t0 = time.perf_counter()
+        so = cache.get(entry, key, lambda path, f=f: _build(f, path))
+        out[name] = ca.external(f.name(), str(so))
+        log.debug("%s: compiled %s in %.2f s", prefix, name, time.perf_counter() - t0)
+    return out

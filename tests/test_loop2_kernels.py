@@ -1,0 +1,121 @@
+"""Loop 2's compiled keypoint functions: they depend on the chain only (a changed trajectory,
+payload, gravity, objective weights or joint limits keep their serialization, hence their cache
+key), compiled they equal CasADi's virtual machine bit for bit, and a solve with them gives the
+same starts, iterations and optima as without; `synth prepare` fills the cache once."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from synth_cli.kinematics import examples, kernels, synthesize
+from synth_cli.kinematics.nlp import Loop2Problem
+from synth_cli.kinematics.problems import clear
+from synth_cli.symbolic.codecache import CodeCache
+from synth_cli.task import build_trajectory, load_task
+
+TASKS = Path(__file__).resolve().parent.parent / "tasks"
+compiled_module = importlib.import_module("synth_cli.symbolic.compiled")
+needs_cc = pytest.mark.skipif(compiled_module._compiler() is None, reason="no C compiler")
+
+
+def _task(name="planar_pick_place.yaml"):
+    return load_task(TASKS / name)
+
+
+def _other_task(task):
+    """The same chains, everything else that loop 2's keypoint functions read changed."""
+    return dataclasses.replace(
+        task, gravity_m_s2=(0.5, -0.2, -9.7),
+        payload=dataclasses.replace(task.payload, mass_kg=task.payload.mass_kg + 1.3,
+                                    com_m=(0.01, 0.02, -0.03)),
+        objective=dataclasses.replace(task.objective, effort=0.7, joint_velocity=0.1,
+                                      condition=0.2, effort_reference_nm=7.0),
+        conditioning=dataclasses.replace(task.conditioning, characteristic_length_m=0.3),
+        joint_limits=dataclasses.replace(task.joint_limits, revolute_rad=(-2.0, 2.5)),
+        n_samples=task.n_samples + 37)
+
+
+@pytest.mark.parametrize("case", [("planar_pick_place.yaml", examples.planar_rrr),
+                                  ("handling_3t3r.yaml", examples.industrial_6r)])
+def test_keypoint_functions_depend_on_the_chain_only(case):
+    task_file, make = case
+    task = _task(task_file)
+    other = _other_task(task)
+    a = Loop2Problem(make(), task, build_trajectory(task))
+    b = Loop2Problem(make(), other, build_trajectory(other))
+    assert not np.array_equal(a.task_inputs, b.task_inputs)
+    assert not np.array_equal(a.keypoint_data, b.keypoint_data)
+    for name in ("g", "jac", "f", "hess", "terms"):
+        assert a._local[name].serialize() == b._local[name].serialize(), name
+
+
+@needs_cc
+def test_compiled_kernels_equal_the_virtual_machine_bit_for_bit(tmp_path):
+    task = _task("scara_pick_place.yaml")
+    problem = Loop2Problem(examples.scara_rrpr(), task, build_trajectory(task))
+    local = problem._local
+    compiled = kernels.kernels("scara", local, "compile", CodeCache(tmp_path))
+    rng = np.random.default_rng(11)
+    for name in kernels.COMPILED:
+        f, c = local[name], compiled[name]
+        assert c is not f and c.class_name() != f.class_name()
+        for _ in range(5):
+            args = [rng.uniform(-1.5, 1.5, f.size_in(i)) for i in range(f.n_in())]
+            args[3] = np.array([rng.choice([-1.0, 1.0])])            # sign
+            args[5] = problem.task_inputs * rng.uniform(0.5, 1.5, problem.task_inputs.size)
+            for x, y in zip(f.call(args), c.call(args)):
+                assert np.array_equal(np.asarray(x.nonzeros()), np.asarray(y.nonzeros()))
+    # in the cache: the next process only loads them
+    assert all(c.name() for c in kernels.kernels("scara", local, "cached",
+                                                 CodeCache(tmp_path)).values())
+    assert kernels.compile_kernels("scara", local, CodeCache(tmp_path)) == 0.0
+
+
+@needs_cc
+def test_solve_with_compiled_kernels_equals_the_virtual_machine(tmp_path, monkeypatch):
+    monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
+    task = _task()
+    traj = build_trajectory(task)
+    out = {}
+    for how in ("off", "compile"):
+        monkeypatch.setenv("SYNTH_LOOP2_CODEGEN", how)
+        clear()
+        out[how] = synthesize(examples.planar_rrr(), task, np.random.default_rng(3),
+                              trajectory=traj)
+    clear()
+    assert list((tmp_path / "codegen").glob("*kp_hess*.so"))
+    off, on = out["off"], out["compile"]
+    assert [(s.status, s.iterations, s.objective) for s in off.starts] == \
+        [(s.status, s.iterations, s.objective) for s in on.starts]
+    assert [c.objectives for c in off.candidates] == [c.objectives for c in on.candidates]
+    assert np.array_equal(off.candidates[0].q, on.candidates[0].q)
+
+
+def test_bad_mode_is_one_clear_error(monkeypatch):
+    from synth_cli.errors import ConfigError
+
+    monkeypatch.setenv("SYNTH_LOOP2_CODEGEN", "sometimes")
+    with pytest.raises(ConfigError, match="SYNTH_LOOP2_CODEGEN"):
+        kernels.mode()
+
+
+@needs_cc
+def test_prepare_command_compiles_once(tmp_path, monkeypatch):
+    from click.testing import CliRunner
+
+    from synth_cli.cli.main import cli
+
+    monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
+    args = ["prepare", str(TASKS / "planar_pick_place.yaml"), "--workers", "1",
+            "--structures", "S3RRR1"]
+    first = CliRunner().invoke(cli, args)
+    assert first.exit_code == 0, first.output
+    assert "S3RRR1: compiled" in first.output
+    again = CliRunner().invoke(cli, args)
+    assert again.exit_code == 0 and "S3RRR1: cached" in again.output
+    assert len(list((tmp_path / "codegen").glob("S3RRR1_kp_*.so"))) == 2

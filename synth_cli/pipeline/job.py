@@ -210,6 +210,7 @@ def _run(spec) -> StructureResult:
     cache = spec.cache if spec.cache else None
     links = NominalLinks()
     selection, best, kin = None, None, None
+    population = None  # the previous GA's final population (drivetrain.warm_start)
     rounds = 0
     for rounds in range(1, MAX_ROUNDS + 1):
         t_loop2 = time.perf_counter()
@@ -231,7 +232,9 @@ def _run(spec) -> StructureResult:
                           cand.qd, cand.qdd, gravity, cand.t_s, cache=cache)
             budgets, radii = candidate_budgets(task, cand)
             design = timed("loop3", select_drivetrain, stack, catalogs, payload, rng_sel,
-                           settings, budgets=budgets, radii=radii)
+                           settings, budgets=budgets, radii=radii,
+                           initial=population if d.warm_start else None)
+            population = design.population
             if design.feasible and (round_best is None or
                                     _score(design) < _score(round_best.design)):
                 problem = design_problem(stack, catalogs, payload, settings, budgets=budgets,

@@ -47,6 +47,7 @@ class DesignResult:
     generations: int
     wall_s: float
     history: tuple = ()
+    population: np.ndarray | None = None  # the GA's final population, ranked (a warm start)
 
     @property
     def feasible(self) -> bool:
@@ -108,8 +109,10 @@ def _payload(payload) -> Payload:
 
 def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
                       settings: SelectionSettings | None = None, *, callback=None,
-                      extra_delta=None, budgets=None, radii=None) -> DesignResult:
-    """Run the loop-3 GA for one kinematic candidate (see the module docstring)."""
+                      extra_delta=None, budgets=None, radii=None,
+                      initial=None) -> DesignResult:
+    """Run the loop-3 GA for one kinematic candidate (see the module docstring). `initial`:
+    genomes the GA's first population starts with (e.g. another GA's `population`)."""
     settings = settings or SelectionSettings()
     start = time.perf_counter()
     problem = design_problem(stack, catalogs, payload, settings, extra_delta, budgets, radii)
@@ -117,11 +120,13 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
         design_problem(stack, catalogs, payload, replace(settings, dtype="float64"), extra_delta,
                        budgets, radii)
     upper = problem.space.upper
+    if initial is not None and np.shape(initial)[-1] != np.size(upper):
+        initial = None  # another design space: no warm start
     res = run_ga(problem.objective_and_violation, upper, rng,
                  population=settings.population, generations=settings.generations,
                  stall_generations=settings.stall_generations,
                  crossover_rate=settings.crossover_rate,
-                 mutation_rate=settings.mutation_rate,
+                 mutation_rate=settings.mutation_rate, initial=initial,
                  callback=callback if len(settings.objectives) == 1 else None)
     X, gens, n_eval, history = res.X, res.generations, res.n_evaluations, res.history
     if len(settings.objectives) == 2:
@@ -149,7 +154,7 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
         pareto, best = (), None
     closest = best or designs[int(np.argmin(e.cv))]
     return DesignResult(best, pareto, closest, settings.objectives, int(n_eval), int(gens),
-                        time.perf_counter() - start, history)
+                        time.perf_counter() - start, history, res.X)
 
 
 def exhaustive_optimum(problem: DesignProblem, chunk: int = 2000):

@@ -171,7 +171,7 @@ def parse_task(raw, path: Path) -> Task:
         "safety_factor": pos, "stress": r.boolean,
         "population": lambda v, k: r.integer(v, k, 4),
         "generations": lambda v, k: r.integer(v, k, 1),
-        "stall_generations": lambda v, k: r.integer(v, k, 1)})
+        "stall_generations": lambda v, k: r.integer(v, k, 1), "warm_start": r.boolean})
     if "environment" in raw:
         kw["environment"] = parse_environment(r, raw["environment"])
     kw["bodies"] = parse_bodies(r, raw.get("bodies", {}))

@@ -55,3 +55,19 @@ def test_negative_fallback_starts_is_rejected(tmp_path):
     bad.write_text(yaml.safe_dump(raw))
     with pytest.raises(ConfigError, match="fallback_starts"):
         load_task(bad)
+
+
+def test_stop_after_failures_ends_the_multistart_early():
+    """The cramped task with fallback starts: both fail alike, so F = 1 stops after one."""
+    task = _cramped(2)
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver,
+                                                                stop_after_failures=1))
+    res = synthesize(examples.planar_rrr(), task, np.random.default_rng(1),
+                     trajectory=build_trajectory(task))
+    assert len(res.starts) == 1 and not res.feasible
+    normal = load_task(TASKS / "planar_pick_place.yaml")
+    normal = dataclasses.replace(normal, solver=dataclasses.replace(normal.solver,
+                                                                    stop_after_failures=1))
+    ok = synthesize(examples.planar_rrr(), normal, np.random.default_rng(1),
+                    trajectory=build_trajectory(normal))
+    assert ok.feasible and len(ok.starts) == normal.solver.starts   # converged: no stop

@@ -48,9 +48,12 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         return KinematicResult(structure.name, status, reason, tuple(candidates),
                                tuple(records), build_s, time.perf_counter() - t0)
 
-    def solve(starts, solver=solver) -> list[tuple[StartRecord, np.ndarray]]:
+    def solve(starts, solver=solver, stop=0) -> list[tuple[StartRecord, np.ndarray]]:
         runs = []
         for st in starts:
+            if stop and len(runs) == stop and not any(r.status.converged for r, _ in runs) \
+                    and len({r.status for r, _ in runs}) == 1:
+                break  # the first `stop` starts all failed alike
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
             t_solve = time.perf_counter()
             sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg,
@@ -73,7 +76,7 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         if not starts and not runs:
             return result(ResultStatus.INFEASIBLE, f"no start among {drawn} random designs "
                           f"reaches every keypoint inside the limits")
-        runs += solve(starts)
+        runs += solve(starts, stop=task.solver.stop_after_failures)
     records = [r for r, _ in runs]
     converged = sorted((run for run in runs if run[0].status.converged),
                        key=lambda run: run[0].objective)

@@ -121,6 +121,9 @@ class SolverSettings:
     # limits; 0: such a structure is infeasible at once (in two full 3T3R runs these starts
     # never gave a feasible structure, 0 of 98, and cost ~360 s of CPU)
     fallback_starts: int = 0
+    # stop the multistart when the first F starts all failed with the same IPOPT status
+    # (0: never; measured on 78 structures of the three examples, F = 2-4 changed no status)
+    stop_after_failures: int = 0
 
 
 @dataclass(frozen=True)

@@ -119,3 +119,15 @@ def test_prepare_command_compiles_once(tmp_path, monkeypatch):
     again = CliRunner().invoke(cli, args)
     assert again.exit_code == 0 and "S3RRR1: cached" in again.output
     assert len(list((tmp_path / "codegen").glob("S3RRR1_kp_*.so"))) == 2
+
+
+@needs_cc
+def test_unbuildable_kernel_falls_back_to_the_virtual_machine(tmp_path, monkeypatch):
+    task = _task()
+    problem = Loop2Problem(examples.planar_rrr(), task, build_trajectory(task))
+
+    def broken(f, so):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(kernels, "_build", broken)
+    out = kernels.kernels("planar", problem._local, "compile", CodeCache(tmp_path))
+    assert all(out[k] is problem._local[k] for k in problem._local)

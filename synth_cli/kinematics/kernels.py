@@ -96,7 +96,12 @@ def kernels(prefix: str, local: dict[str, ca.Function], how: str | None = None,
         if how == "cached" and cache.check(entry, key) == "absent":
             continue
         t0 = time.perf_counter()
-        so = cache.get(entry, key, lambda path, f=f: _build(f, path))
+        try:
+            so = cache.get(entry, key, lambda path, f=f: _build(f, path))
+        except (OSError, SolveError) as exc:  # e.g. a full cache disk: the VM, same values
+            log.warning("%s: cannot build compiled %s (%s); using CasADi's virtual machine",
+                        prefix, f.name(), str(exc).splitlines()[0][:300] if str(exc) else exc)
+            continue
         out[name] = ca.external(f.name(), str(so))
         log.debug("%s: compiled %s in %.2f s", prefix, name, time.perf_counter() - t0)
     return out

@@ -16,6 +16,13 @@ then replayed on the records, so all policies are compared on the same runs:
 A replayed structure is feasible when a start inside its prefix produced one of the final
 candidates (conservative: an optimum outside the final K is not counted), its best objective
 the best candidate inside the prefix. CPU per start: `time.process_time` around the solver.
+
+Measured 2026-12-15 (load ~10, docs/performance.md): 2T1R 11 and 3T1R 36 structures never use
+a fallback start and keep every status under every policy but "distinct-2"; 3T3R `--limit 30`
+(31 structures): IPOPT CPU 178.1 s with all starts, 150.8 s without the fallback starts (8
+structures, all infeasible either way), 145.3 / 158.4 / 162.2 s for same-failure-2/3/4 (all
+31/31 statuses, no optimum worse), distinct-2/3/4 change statuses or optima (7 / 3 / 1 worse,
+up to 9 %).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
-"""Loop 2's compiled keypoint functions: they depend on the chain only (a changed trajectory,
-payload, gravity, objective weights or joint limits keep their serialization, hence their cache
-key), compiled they equal CasADi's virtual machine bit for bit, and a solve with them gives the
+"""Loop 2's compiled keypoint functions: they depend on the chain (and on which task quantities
+are zero) only (a changed trajectory, payload, gravity, objective weights or joint limits keep
+their serialization, hence their cache key), compiled they equal CasADi's virtual machine bit for bit, and a solve with them gives the
 same starts, iterations and optima as without; `synth prepare` fills the cache once."""
 
 from __future__ import annotations
@@ -28,15 +28,20 @@ def _task(name="planar_pick_place.yaml"):
 
 
 def _other_task(task):
-    """The same chains, everything else that loop 2's keypoint functions read changed."""
+    """The same chains, every nonzero quantity that loop 2's keypoint functions read changed
+    (zeros stay zeros: they are structural zeros of the functions)."""
+    pay, obj, jl = task.payload, task.objective, task.joint_limits
     return dataclasses.replace(
-        task, gravity_m_s2=(0.5, -0.2, -9.7),
-        payload=dataclasses.replace(task.payload, mass_kg=task.payload.mass_kg + 1.3,
-                                    com_m=(0.01, 0.02, -0.03)),
-        objective=dataclasses.replace(task.objective, effort=0.7, joint_velocity=0.1,
-                                      condition=0.2, effort_reference_nm=7.0),
+        task, gravity_m_s2=tuple(1.02 * g for g in task.gravity_m_s2),
+        payload=dataclasses.replace(pay, mass_kg=1.5 * pay.mass_kg,
+                                    com_m=tuple(1.5 * c for c in pay.com_m)),
+        objective=dataclasses.replace(obj, effort=0.7 * obj.effort,
+                                      joint_velocity=0.7 * obj.joint_velocity,
+                                      condition=0.7 * obj.condition,
+                                      effort_reference_nm=0.7 * obj.effort_reference_nm),
         conditioning=dataclasses.replace(task.conditioning, characteristic_length_m=0.3),
-        joint_limits=dataclasses.replace(task.joint_limits, revolute_rad=(-2.0, 2.5)),
+        joint_limits=dataclasses.replace(jl, revolute_rad=tuple(1.1 * v for v in
+                                                                jl.revolute_rad)),
         n_samples=task.n_samples + 37)
 
 

@@ -1,7 +1,9 @@
 """Loop 2's big per-keypoint functions (the constraint Jacobian and the Lagrangian's Hessian of
 one keypoint), compiled once per chain and reused by every run and task.
 
-The keypoint functions depend on the chain only (`Loop2Problem.task_inputs` carries the task),
+The keypoint functions depend on the chain only (`Loop2Problem.task_inputs` carries the task;
+quantities that are zero stay structural zeros, so tasks with other zeros - gravity not along
+z, a payload offset where there was none, a weight switched on - get their own functions),
 so their shared objects live in the compiled-code cache (`symbolic.codecache`: checksummed
 before every load, bounded, one builder per entry), keyed by the serialized function, the
 flags, the casadi, synth and compiler versions and the CPU. gcc -O1 makes them 10-13x faster

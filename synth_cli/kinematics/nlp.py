@@ -249,7 +249,7 @@ class Loop2Problem:
             [self.length_m, self.v_ref, self.a_ref, w.effort_reference_nm], t.gravity_m_s2,
             [t.payload.mass_kg], t.payload.com_m, ic[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]],
             heading, (self.q_lo + self.q_hi) / 2,
-            [w.effort / (m * n), w.joint_velocity / (m * n), w.condition / m]]).astype(float)
+            [w.effort, w.joint_velocity, w.condition, m * n, m]]).astype(float)
 
     @cached_property
     def keypoint_data(self) -> np.ndarray:
@@ -268,7 +268,12 @@ class Loop2Problem:
         rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
         data, sign, links = ca.SX.sym("data", 24), ca.SX.sym("sign"), ca.SX.sym("links", 2 * n)
         task = ca.SX.sym("task", TaskInputs.size(n))
-        tk = TaskInputs.of(task, n)
+        # entries that are zero for this task stay constant zeros: the functions keep the
+        # structural zeros (the Hessian's sparsity, hence IPOPT's and MUMPS's path) they had
+        # with the task's values as constants, and depend on the task only through which
+        # entries are zero (e.g. gravity along z, a payload without offset)
+        tk = TaskInputs.of(ca.vertcat(*[task[i] if v != 0 else ca.SX(0) for i, v in
+                                        enumerate(self.task_inputs)]), n)
         rho, centre = rc[:nr], rc[nr:]
         q, qd = blk[:n], tk.v_ref * blk[n:2 * n]
         qdd, tau = tk.a_ref * blk[2 * n:3 * n], tk.t_ref * blk[3 * n:]
@@ -278,8 +283,17 @@ class Loop2Problem:
         # lifted torques: the Hessian of sum tau^2 through tau(q, ...) is twice as large
         g = ca.vertcat(e, (tau - tau_model) / tk.t_ref, ori, mu)
         # a zero weight drops its term exactly (the condition index is infinite where det J = 0)
-        f = (tk.c_effort * ca.sumsqr(blk[3 * n:]) + tk.c_velocity * ca.sumsqr(qd)
-             + ca.if_else(tk.c_condition != 0, tk.c_condition * ci, 0))
+        # a term with a zero weight is left out (so the functions depend on which weights are
+        # zero: the Hessian's sparsity, hence IPOPT's path, stays as with constant weights);
+        # the same operations as with the weights as constants: the same values bit for bit
+        w = self.task.objective
+        f = ca.SX(0)
+        if w.effort:
+            f += tk.w_effort * ca.sumsqr(blk[3 * n:]) / tk.mn
+        if w.joint_velocity:
+            f += tk.w_velocity * ca.sumsqr(qd) / tk.mn
+        if w.condition:
+            f += tk.w_condition * ci / tk.m
         z = ca.vertcat(rc, blk)
         lam, sigma = ca.SX.sym("lam", g.numel()), ca.SX.sym("sigma")
         ins = [rc, blk, data, sign, links, task]
@@ -582,7 +596,8 @@ class TaskInputs:
     """The parts of the keypoint functions' `task` input (`Loop2Problem.task_inputs`):
     characteristic length, velocity and acceleration references, torque reference, gravity,
     payload mass, centre of mass and inertia (xx xy xz yy yz zz), the heading axis (2T1R and
-    3T1R), the joint ranges' mid points and the objective's per-keypoint coefficients."""
+    3T1R), the joint ranges' mid points, the objective's weights (effort, joint velocity,
+    condition) and M n and M (keypoints times joints, keypoints)."""
 
     length: object
     v_ref: object
@@ -594,13 +609,15 @@ class TaskInputs:
     inertia: object  # 3 x 3
     heading: object
     q_mid: object
-    c_effort: object
-    c_velocity: object
-    c_condition: object
+    w_effort: object
+    w_velocity: object
+    w_condition: object
+    mn: object
+    m: object
 
     @staticmethod
     def size(n: int) -> int:
-        return 23 + n
+        return 25 + n
 
     @classmethod
     def of(cls, v, n: int) -> "TaskInputs":
@@ -608,7 +625,7 @@ class TaskInputs:
         inertia = ca.vertcat(ca.horzcat(i6[0], i6[1], i6[2]), ca.horzcat(i6[1], i6[3], i6[4]),
                              ca.horzcat(i6[2], i6[4], i6[5]))
         return cls(v[0], v[1], v[2], v[3], v[4:7], v[7], v[8:11], inertia, v[17:20],
-                   v[20:20 + n], v[20 + n], v[21 + n], v[22 + n])
+                   v[20:20 + n], v[20 + n], v[21 + n], v[22 + n], v[23 + n], v[24 + n])
 
 
 def determinant(a):

@@ -98,6 +98,11 @@ def test_an_obstacle_moves_the_scara_optimum():
 def test_a_trajectory_through_an_obstacle_is_infeasible_with_a_reason():
     env = Environment((Obstacle("wall", ShapeKind.BOX, (0.3, 0.04, 0.6), (0.45, 0.0, 0.1)),))
     task = _scara_with(env)
+    # no sampled design passes the screening: by default infeasible at once; with the
+    # unscreened fallback starts IPOPT runs and the reason names the obstacle
+    quick = synthesize(examples.scara_rrpr(), task, np.random.default_rng(1))
+    assert not quick.feasible and "inside the limits" in quick.reason
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, fallback_starts=2))
     result = synthesize(examples.scara_rrpr(), task, np.random.default_rng(1))
     assert not result.feasible
     assert "obstacle wall" in result.reason and "t = " in result.reason, result.reason

@@ -14,6 +14,7 @@ from synth_cli.regressors.stack import compute_stack
 from synth_cli.selection.geometry import link_geometry, point_mass_column, tube_columns, tube_frame
 from synth_cli.stiffness import ToolDeflection, TubeLoad, gear_twist
 from synth_cli.stiffness.beam import distributed_bases, root_shift, tip_bases
+from synth_cli.stiffness.curve import curve_coefficients, twist_bounds, twist_from, twist_into
 from synth_cli.symbolic.inertia import barycentric_to_delta
 
 G = 9.81
@@ -188,3 +189,24 @@ def test_report_natural_frequency_encoder_and_stiffness_of_one_joint():
     assert rep.max_deviation_m == pytest.approx(m * G * L / k * L, rel=1e-9)
     assert rep.tool_stiffness_n_m == pytest.approx(k / L**2, rel=1e-9)
     assert rep.backlash_m == 0                          # the torque never changes sign
+
+
+def test_buffered_gear_curve_is_bit_identical_and_odd():
+    """`twist_into` (loop 3's buffered curve) equals `twist_from` bit for bit, and the curve is
+    exactly odd (phi(-x) = -phi(x) bitwise), which lets `ToolDeflection.worst` carry the
+    torque signs on J(t) instead of on the torques."""
+    rng = np.random.default_rng(3)
+    k, n, p = 9, 4, 6
+    tau = rng.normal(0, 80, size=(k, n, p))
+    t1 = rng.uniform(5, 40, size=(n, p))
+    t2 = t1 + rng.uniform(5, 60, size=(n, p))
+    k1, k2, k3 = np.sort(rng.uniform(1e4, 1e5, size=(3, n, p)), axis=0)   # stiffening
+    t1[0], t2[0] = 0.0, 0.0                                       # a linear drive
+    coef = [x[None] for x in curve_coefficients(t1, t2, k1, k2, k3)]
+    ref = twist_from(tau, coef)
+    np.testing.assert_allclose(ref, gear_twist(tau, t1, t2, k1, k2, k3), rtol=1e-12, atol=0)
+    bounds = twist_bounds(coef, (k + 3, n, p))                    # longer than the block
+    out, tmp = np.empty_like(tau), np.empty_like(tau)
+    assert twist_into(tau, bounds, out, tmp) is out
+    assert np.array_equal(out, ref)
+    assert np.array_equal(twist_from(-tau, coef), -ref)

@@ -108,10 +108,13 @@ def test_blocked_worst_equals_the_full_arrays(cat):
     c = np.vstack([problem.space.quantities(X), np.ones((1, 40))])
     d = acc.deflection(X, c, tubes, payload=True)
     inv_ea, inv_ei = acc.sections(tubes)
-    worst, worst_pl = acc.model.worst(c, acc.curves(X), inv_ea, inv_ei, True, block=37)
-    np.testing.assert_allclose(worst, np.linalg.norm(d.total, axis=1).max(axis=0), rtol=1e-12)
-    np.testing.assert_allclose(worst_pl, np.linalg.norm(d.payload, axis=1).max(axis=0),
-                               rtol=1e-12)
+    for block, sub in ((37, 37), (37, 5), (300, 32)):     # sub-blocks of the gear curve too
+        worst, worst_pl = acc.model.worst(c, acc.curves(X), inv_ea, inv_ei, True, block=block,
+                                          sub=sub)
+        np.testing.assert_allclose(worst, np.linalg.norm(d.total, axis=1).max(axis=0),
+                                   rtol=1e-12)
+        np.testing.assert_allclose(worst_pl, np.linalg.norm(d.payload, axis=1).max(axis=0),
+                                   rtol=1e-12)
     # loop 3's path: the torques gathered from its signed rows (qd = 0 samples included)
     qd[::7] = 0.0
     problem = _problem(chain, rho, q, cat, Payload(3.0), qd, qdd,

@@ -42,3 +42,30 @@ def twist_from(tau, coefficients):
     np.multiply(tau, s3, out=tmp)
     out += tmp
     return out
+
+
+def twist_bounds(coefficients, shape):
+    """The `curve_coefficients` of (1, n, P) curves as full arrays of `shape` (k, n, P), with
+    the negated limits: (T1, -T1, T2, -T2, 1/K1 - 1/K2, 1/K2 - 1/K3, 1/K3) for `twist_into`
+    (a full operand is a third faster than a broadcast one in numpy's elementwise loops)."""
+    t1, t2, d1, d2, s3 = coefficients
+    return [np.ascontiguousarray(np.broadcast_to(x, shape))
+            for x in (t1, np.negative(t1), t2, np.negative(t2), d1, d2, s3)]
+
+
+def twist_into(tau, bounds, out, tmp):
+    """`twist_from` into the buffers out and tmp (same shape as tau), the same operations in
+    the same order (bit-identical); bounds from `twist_bounds`, their first tau.shape[0] rows
+    used. Returns out."""
+    k = tau.shape[0]
+    t1, nt1, t2, nt2, d1, d2, s3 = (b[:k] for b in bounds)
+    np.minimum(tau, t1, out=out)
+    np.maximum(out, nt1, out=out)
+    out *= d1
+    np.minimum(tau, t2, out=tmp)
+    np.maximum(tmp, nt2, out=tmp)
+    tmp *= d2
+    out += tmp
+    np.multiply(tau, s3, out=tmp)
+    out += tmp
+    return out

@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .beam import distributed_bases, root_shift, tip_bases, tip_compliance
-from .curve import curve_coefficients, gear_tangent_stiffness, twist_from
+from .curve import (curve_coefficients, gear_tangent_stiffness, twist_bounds, twist_from,
+                    twist_into)
 from .kinematics import trajectory_kinematics
 
 
@@ -170,48 +171,95 @@ class ToolDeflection:
         return Deflection(gear, link, gear_pl, link_pl, tau)
 
     def worst(self, c, curves, inv_ea, inv_ei, payload: bool = False, block: int = 128,
-              torques=None):
+              torques=None, sub: int = 32):
         """max over samples of |dx_total| and (payload=True) of |dx_payload|, (P,) each: the
         same arithmetic as `evaluate`, sample block by sample block so the working arrays stay
         in cache (the loop-3 path). torques: optional (rows (n, R, P), row_of (N, n), row_sign
         (N, n)), the joint torques already formed elsewhere: tau[t, j] = row_sign[t, j]
-        rows[j, row_of[t, j]] (gathered instead of a second product)."""
+        rows[j, row_of[t, j]] (gathered instead of a second product).
+
+        The products (link terms, torques without `torques`) go block by block (`block`
+        samples: BLAS sums in an order that depends on the block's size, so it stays the
+        same), the elementwise gear curve and J(t) products in sub-blocks of `sub` samples
+        (measured fastest: the curve's operands stay in L2). Bit-identical to the plain form:
+        the gear curve is odd and a sign flip is exact in every operation, so
+        phi(s x) = s phi(x) and J (s phi(x)) = (J s) phi(x); the gathered rows x go through
+        the curve unsigned and the signs ride on J and on the payload torques (`_signed`)."""
         n_t, n = self.n_samples, self.n
         p = c.shape[1]
-        cd = np.asarray(c, dtype=self.dtype)
-        coef = self._coefficients(curves)
+        dt = self.dtype
+        cd = np.asarray(c, dtype=dt)
+        block = max(1, min(block, n_t))
+        sub = max(1, min(sub, block))
+        bounds = twist_bounds(self._coefficients(curves), (sub, n, p))
         rhs = self._link_rhs(cd, inv_ea, inv_ei)
         q_all = self.q_link_all
         payload = payload and self.tau_payload is not None
         if payload and self.tubes:
-            s_pl = np.concatenate([inv_ea, inv_ei], 0).astype(self.dtype)
-        phi = self.phi_c.reshape(n_t, n, self.n_cc)
-        best = np.zeros(p, dtype=self.dtype)
-        best_pl = np.zeros(p, dtype=self.dtype)
+            s_pl = np.concatenate([inv_ea, inv_ei], 0).astype(dt)
+        if torques is None:
+            phi = self.phi_c.reshape(n_t, n, self.n_cc)
+            jv_all, tp_all = self.jv, self.tau_payload
+        else:
+            rows, row_of, row_sign = torques
+            rows = rows.reshape(-1, p)
+            jv_all, tp_all, flat = self._signed(row_of, row_sign, rows.shape[0] // n)
+        if payload:
+            tp_all = tp_all.astype(dt)[:, :, None]
+        x_b = np.empty((block, n, p), dt)
+        dq_b, tmp_b, x2_b, dq2_b = (np.empty((sub, n, p), dt) for _ in range(4))
+        dx_b, pl_b = np.empty((block, 3, p), dt), np.zeros((block, 3, p), dt)
+        g_b = np.empty((sub, 3, p), dt)
+        best = np.zeros(p, dtype=dt)
+        best_pl = np.zeros(p, dtype=dt)
         for a in range(0, n_t, block):
             b = min(a + block, n_t)
             k = b - a
+            dx, pl = dx_b[:k], pl_b[:k]
             if torques is None:
-                tau = (phi[a:b].reshape(-1, self.n_cc) @ cd).reshape(k, n, p)
-            else:
-                rows, row_of, row_sign = torques
-                tau = rows[np.arange(n)[None, :], row_of[a:b]]          # k x n x P
-                tau *= row_sign[a:b, :, None].astype(self.dtype)
-            dq = twist_from(tau, coef)
-            jv = self.jv[a:b]
-            dx = (q_all[a:b].reshape(3 * k, -1) @ rhs).reshape(k, 3, p)
-            dx -= jv @ dq
+                x = np.matmul(phi[a:b].reshape(-1, self.n_cc), cd, out=x_b[:k].reshape(-1, p))
+            else:                     # (take with out= measured twice as slow as without)
+                x = np.take(rows, flat[a:b].reshape(-1), axis=0)
+            x = x.reshape(k, n, p)
+            np.matmul(q_all[a:b].reshape(3 * k, -1), rhs, out=dx.reshape(3 * k, p))
+            if payload and self.tubes:
+                np.matmul(self.q_payload_t[a:b].reshape(-1, s_pl.shape[0]), s_pl,
+                          out=pl.reshape(3 * k, p))
+            for u in range(0, k, sub):
+                v = min(u + sub, k)
+                m = v - u
+                xs, dq, tmp, g = x[u:v], dq_b[:m], tmp_b[:m], g_b[:m]
+                twist_into(xs, bounds, dq, tmp)
+                jv = jv_all[a + u:a + v]
+                np.matmul(jv, dq, out=g)
+                dx[u:v] -= g
+                if payload:
+                    x2 = np.subtract(xs, tp_all[a + u:a + v], out=x2_b[:m])
+                    dq -= twist_into(x2, bounds, dq2_b[:m], tmp)
+                    np.matmul(jv, dq, out=g)
+                    np.negative(g, out=g)
+                    if self.tubes:
+                        g += pl[u:v]                  # -(J dq) + link part, as in `evaluate`
+                    pl[u:v] = g
             np.maximum(best, np.einsum("tap,tap->tp", dx, dx).max(axis=0), out=best)
             if payload:
-                tau -= self.tau_payload[a:b, :, None].astype(self.dtype)
-                dq -= twist_from(tau, coef)
-                pl = -(jv @ dq)
-                if self.tubes:
-                    pl += (self.q_payload_t[a:b].reshape(-1, s_pl.shape[0]) @ s_pl).reshape(
-                        k, 3, p)
                 np.maximum(best_pl, np.einsum("tap,tap->tp", pl, pl).max(axis=0), out=best_pl)
         out = np.sqrt(best.astype(np.float64))
         return (out, np.sqrt(best_pl.astype(np.float64))) if payload else (out, None)
+
+    def _signed(self, row_of, row_sign, n_rows):
+        """(J_v row_sign, row_sign tau_payload, flat row index j R + row_of) for one
+        (row_of, row_sign) pair, kept for the next call with the same arrays."""
+        key = (id(row_of), id(row_sign), n_rows)
+        hit = getattr(self, "_signed_cache", None)
+        if hit is not None and hit[0] == key and hit[1] is row_of and hit[2] is row_sign:
+            return hit[3]
+        sign = np.asarray(row_sign)
+        jv = np.ascontiguousarray(self.jv * sign[:, None, :].astype(self.dtype))
+        tp = None if self.tau_payload is None else sign * self.tau_payload
+        flat = np.ascontiguousarray(np.arange(self.n)[None, :] * n_rows + row_of)
+        self._signed_cache = (key, row_of, row_sign, (jv, tp, flat))
+        return jv, tp, flat
 
     def _coefficients(self, curves):
         t1, t2, d1, d2, s3 = curve_coefficients(*[np.asarray(x, dtype=np.float64)

@@ -35,14 +35,18 @@ def trajectory(n, n_samples, period_s=2.0):
     return t, amp * np.sin(arg), amp * w * np.cos(arg), -amp * w * w * np.sin(arg)
 
 
-def rate(problem, X, repeats):
+def rate(problem, X, repeats, cpu=False):
+    """Designs per second, best of `repeats`; cpu=True: (wall rate, rate from the thread's
+    CPU time) - the CPU time leaves out the waits for the other jobs of a shared machine (it
+    counts only with threads = 1)."""
     problem.evaluate(X[:50])
-    best = np.inf
+    best, best_cpu = np.inf, np.inf
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         problem.evaluate(X)
         best = min(best, time.perf_counter() - t0)
-    return X.shape[0] / best
+        best_cpu = min(best_cpu, time.thread_time() - c0)
+    return (X.shape[0] / best, X.shape[0] / best_cpu) if cpu else X.shape[0] / best
 
 
 def accuracy_rates(stack, cat, payload, base, X, repeats):
@@ -61,14 +65,21 @@ def accuracy_rates(stack, cat, payload, base, X, repeats):
         problems.append((label, design_problem(stack, cat, payload, st)))
         print(f"  setup {label}: {time.perf_counter() - t0:.2f} s")
     best = {label: 0.0 for label, _ in cases}
+    best_cpu = dict(best)
+    load0 = os.getloadavg()
     for _ in range(repeats):
         for label, pr in problems:
-            best[label] = max(best[label], rate(pr, X, 1))
-    print("accuracy constraints (stress on, float64, 1 thread, chunk 64; best of %d):" % repeats)
-    print("| accuracy | designs/s | on / off |")
-    print("|---|---|---|")
+            wall, cpu = rate(pr, X, 1, cpu=True)
+            best[label] = max(best[label], wall)
+            best_cpu[label] = max(best_cpu[label], cpu)
+    load1 = os.getloadavg()
+    print("accuracy constraints (stress on, float64, 1 thread, chunk 64; best of %d; load "
+          "average %.1f before, %.1f after):" % (repeats, load0[0], load1[0]))
+    print("| accuracy | designs/s (wall) | on / off | designs/s (thread CPU time) | on / off |")
+    print("|---|---|---|---|---|")
     for label, _ in cases:
-        print(f"| {label} | {best[label]:,.0f} | {best[label] / best['off']:.2f} |")
+        print(f"| {label} | {best[label]:,.0f} | {best[label] / best['off']:.2f} | "
+              f"{best_cpu[label]:,.0f} | {best_cpu[label] / best_cpu['off']:.2f} |")
 
 
 def main():

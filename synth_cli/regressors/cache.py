@@ -32,6 +32,7 @@ import h5py
 import numpy as np
 
 from .. import __version__
+from ..cachedir import cache_folder, max_bytes
 from ..errors import CacheError, CacheWarning
 from ..symbolic import BaseParameters
 from .stack import FORMAT, RegressorStack, compute_stack, stack_key
@@ -41,22 +42,14 @@ _ARRAYS = ("rho", "gravity", "q", "qd", "qdd", "t", "K", "independent", "zero_ma
            "phi_beta", "phi_wrench")
 _COMPRESSED = {"phi_beta", "phi_wrench", "q", "qd", "qdd"}
 STALE_TMP_S = 3600.0
-DEFAULT_MAX_BYTES = 2 * 1024**3
 
 
 def _max_bytes() -> int:
-    try:
-        return int(os.environ.get("SYNTH_CACHE_MAX_BYTES", DEFAULT_MAX_BYTES))
-    except ValueError:
-        return DEFAULT_MAX_BYTES
+    return max_bytes("SYNTH_CACHE_MAX_BYTES")
 
 
 def default_cache_dir() -> Path:
-    if os.environ.get("SYNTH_CACHE_DIR"):
-        return Path(os.environ["SYNTH_CACHE_DIR"]) / "regressors"
-    base = Path(os.environ["XDG_CACHE_HOME"]) if os.environ.get("XDG_CACHE_HOME") \
-        else Path.home() / ".cache"
-    return base / "synth" / "regressors"
+    return cache_folder("regressors")
 
 
 def _checksum(key: str, arrays: dict[str, np.ndarray | None]) -> str:

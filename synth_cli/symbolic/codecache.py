@@ -33,6 +33,7 @@ import warnings
 from pathlib import Path
 from typing import Callable
 
+from ..cachedir import cache_folder, max_bytes
 from ..errors import CacheError, CacheWarning
 
 try:
@@ -41,26 +42,18 @@ except ImportError:  # pragma: no cover - not on Linux
     fcntl = None
 
 log = logging.getLogger(__name__)
-DEFAULT_MAX_BYTES = 2 * 1024**3
 STALE_TMP_S = 3600.0
 _CHUNK = 1 << 20
 
 
 def _max_bytes() -> int:
-    try:
-        return int(os.environ.get("SYNTH_CODEGEN_MAX_BYTES", DEFAULT_MAX_BYTES))
-    except ValueError:
-        return DEFAULT_MAX_BYTES
+    return max_bytes("SYNTH_CODEGEN_MAX_BYTES")
 
 
 def default_dir() -> Path:
     """`$SYNTH_CACHE_DIR/codegen`, else `$XDG_CACHE_HOME/synth/codegen`, else
     `~/.cache/synth/codegen`."""
-    if os.environ.get("SYNTH_CACHE_DIR"):
-        return Path(os.environ["SYNTH_CACHE_DIR"]) / "codegen"
-    base = Path(os.environ["XDG_CACHE_HOME"]) if os.environ.get("XDG_CACHE_HOME") \
-        else Path.home() / ".cache"
-    return base / "synth" / "codegen"
+    return cache_folder("codegen")
 
 
 def file_sha256(path: Path) -> str:

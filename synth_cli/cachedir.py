@@ -9,6 +9,7 @@ default or when the variable is not a whole number.
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 
 DEFAULT_MAX_BYTES = 2 * 1024**3
@@ -27,3 +28,29 @@ def max_bytes(variable: str) -> int:
         return int(os.environ.get(variable, DEFAULT_MAX_BYTES))
     except ValueError:
         return DEFAULT_MAX_BYTES
+
+
+def evict_lru(entries, limit: int, keep: Path, remove) -> None:
+    """Bring a cache folder below 80 % of `limit` once it is above it: entries (mtime, size,
+    path) are removed least recently used first, never `keep`; `remove(path)` says whether
+    the entry is gone (its size then no longer counts)."""
+    total = sum(size for _, size, _ in entries)
+    if total <= limit:
+        return
+    for _, size, path in sorted(entries):
+        if total <= 0.8 * limit:
+            break
+        if path != keep and remove(path):
+            total -= size
+
+
+def remove_stale(folder: Path, pattern: str, age_s: float) -> None:
+    """Remove the temporary files matching `pattern` older than `age_s` (left by a killed
+    writer)."""
+    now = time.time()
+    for p in folder.glob(pattern):
+        try:
+            if now - p.stat().st_mtime > age_s:
+                p.unlink()
+        except OSError:
+            pass

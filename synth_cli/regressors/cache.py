@@ -24,7 +24,6 @@ import io
 import logging
 import os
 import tempfile
-import time
 import warnings
 from pathlib import Path
 
@@ -32,7 +31,7 @@ import h5py
 import numpy as np
 
 from .. import __version__
-from ..cachedir import cache_folder, max_bytes
+from ..cachedir import cache_folder, evict_lru, max_bytes, remove_stale
 from ..errors import CacheError, CacheWarning
 from ..symbolic import BaseParameters
 from .stack import FORMAT, RegressorStack, compute_stack, stack_key
@@ -50,6 +49,14 @@ def _max_bytes() -> int:
 
 def default_cache_dir() -> Path:
     return cache_folder("regressors")
+
+
+def _unlink(path: Path) -> bool:
+    try:
+        path.unlink()
+        return True
+    except OSError:
+        return False
 
 
 def _checksum(key: str, arrays: dict[str, np.ndarray | None]) -> str:
@@ -154,19 +161,7 @@ class RegressorCache:
                         entries.append((st.st_mtime, st.st_size, Path(e.path)))
             except OSError:
                 continue
-        total = sum(size for _, size, _ in entries)
-        if total <= self.max_bytes:
-            return
-        for _, size, path in sorted(entries):
-            if total <= 0.8 * self.max_bytes:
-                break
-            if path == keep:
-                continue
-            try:
-                path.unlink()
-                total -= size
-            except OSError:
-                pass
+        evict_lru(entries, self.max_bytes, keep, _unlink)
 
     @staticmethod
     def _write(buffer, stack: RegressorStack) -> None:
@@ -190,13 +185,7 @@ class RegressorCache:
 
     @staticmethod
     def _remove_stale(folder: Path) -> None:
-        now = time.time()
-        for p in folder.glob(".*.tmp"):
-            try:
-                if now - p.stat().st_mtime > STALE_TMP_S:
-                    p.unlink()
-            except OSError:
-                pass
+        remove_stale(folder, ".*.tmp", STALE_TMP_S)
 
 
 _UNWRITABLE: set[Path] = set()  # cache folders a store failed in (warned once per process)

@@ -28,12 +28,11 @@ import json
 import logging
 import os
 import tempfile
-import time
 import warnings
 from pathlib import Path
 from typing import Callable
 
-from ..cachedir import cache_folder, max_bytes
+from ..cachedir import cache_folder, evict_lru, max_bytes, remove_stale
 from ..errors import CacheError, CacheWarning
 
 try:
@@ -184,23 +183,13 @@ class CodeCache:
         return out
 
     def _evict(self, keep: Path) -> None:
-        entries = self.entries()
-        total = sum(size for _, size, _ in entries)
-        if total <= self.max_bytes:
-            return
-        for _, size, path in sorted(entries):
-            if total <= 0.8 * self.max_bytes:
-                break
-            if path == keep:
-                continue
+        def remove(path: Path) -> bool:
             for p in (path, self.record_path(path), path.with_suffix(".lock")):
                 with contextlib.suppress(OSError):
                     p.unlink()
-            total -= size
+            return True
+
+        evict_lru(self.entries(), self.max_bytes, keep, remove)
 
     def _remove_stale(self) -> None:
-        now = time.time()
-        for p in self.directory.glob(".*.tmp*"):
-            with contextlib.suppress(OSError):
-                if now - p.stat().st_mtime > STALE_TMP_S:
-                    p.unlink()
+        remove_stale(self.directory, ".*.tmp*", STALE_TMP_S)

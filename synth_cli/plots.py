@@ -1,5 +1,6 @@
 """PNG figures of a results file: ranking, torques and speeds against the drive limits,
-torque-speed operating points, and a sketch of a robot along the trajectory."""
+torque-speed operating points, and the robot with its bodies to scale in its environment
+(plots_sketch.py)."""
 
 from __future__ import annotations
 
@@ -97,42 +98,6 @@ def plot_drives(reader: ResultsReader, name: str, out: Path) -> list[Path]:
     return paths
 
 
-def plot_sketch(reader: ResultsReader, name: str, out: Path, poses: int = 8) -> Path:
-    from .results.robot import chain_of
-    from .symbolic import build_model
-
-    plt = _plt()
-    r = reader.structure(name)
-    chain, rho = chain_of(r)
-    fk = build_model(chain).fk
-    fig = plt.figure(figsize=(6, 6))
-    ax = fig.add_subplot(projection="3d")
-    p = reader.trajectory["position"]
-    ax.plot(p[:, 0], p[:, 1], p[:, 2], color="tab:orange", lw=2, label="trajectory")
-    every = [p]
-    for k in np.linspace(0, len(r.q) - 1, poses).astype(int):
-        frames, t_ee = (np.array(x) for x in fk(r.q[k], rho))
-        pts = np.array([frames[:3, 4 * i + 3] for i in range(frames.shape[1] // 4)]
-                       + [t_ee[:3, 3]])
-        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-o", ms=3, color="tab:blue", alpha=0.5)
-        every.append(pts)
-    allpts = np.vstack(every)
-    centre = (allpts.max(axis=0) + allpts.min(axis=0)) / 2
-    half = max(0.05, float((allpts.max(axis=0) - allpts.min(axis=0)).max()) / 2)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
-    ax.set_title(f"{name} along the trajectory")
-    ax.legend(fontsize=8)
-    fig.savefig(out / f"{name}_sketch.png", dpi=110)  # no tight_layout: it fights 3-D axes
-    plt.close(fig)
-    return out / f"{name}_sketch.png"
-
-
 def plot_results(results, out_dir, names=None) -> list[Path]:
     reader = ResultsReader(results)
     out = Path(out_dir)
@@ -149,6 +114,8 @@ def plot_results(results, out_dir, names=None) -> list[Path]:
         if reader.structure(name).status is not Status.OK:
             continue
         paths += plot_drives(reader, name, out)
+        from .plots_sketch import plot_sketch
+
         paths.append(plot_sketch(reader, name, out))
         from .plots_accuracy import plot_accuracy
 

@@ -1,0 +1,136 @@
+"""`<name>_sketch.png`: the robot with its bodies to scale in its environment.
+
+Two 3-D panels with one scale on all axes (orthographic; a 2T1R task seen from above, its
+motion plane): the robot at the first sample of the trajectory and at the sample of its
+tightest stored clearance (the two bodies of that pair in red), each with the trajectory,
+thin stick figures at a few samples along it, the obstacles, the floor and the installation
+space of the run. Results without a stored clearance show the first and the middle sample.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import plots_bodies as draw
+from .results import ResultsReader
+
+
+@dataclass(frozen=True)
+class View:
+    """One panel: the sample drawn, its title, the bodies shown in red and whether the axes
+    hold the whole work cell (the installation space) or only the robot and the trajectory."""
+
+    sample: int
+    title: str
+    highlight: tuple[str, ...] = ()
+    whole_cell: bool = False
+
+
+def stored_bodies(reader: ResultsReader, result):
+    """(RobotBodies, radii (nb,)) of a stored design: the bodies of its chain with the stored
+    radii (`bodies` attribute; the nominal ones of the run where none are stored)."""
+    import json
+
+    from .bodies import RobotBodies
+    from .results.robot import chain_of
+
+    settings = reader.environment[1]
+    com = json.loads(reader.task_text).get("payload", {}).get("com_m", (0.0, 0.0, 0.0))
+    bodies = RobotBodies(chain_of(result)[0], settings, com)
+    stored = {b["name"]: float(b["radius_m"]) for b in result.bodies}
+    return bodies, np.array([stored.get(b.name, b.radius_m) for b in bodies.bodies])
+
+
+def views(reader: ResultsReader, result) -> tuple[View, View]:
+    """Close-up at the tightest stored clearance; the whole cell at the tightest clearance to
+    the environment (the start without one). Without stored clearances: start and middle."""
+    t = reader.trajectory["t"]
+    low, pairs = result.clearance_min_m, result.clearance_pairs
+    if low is None or not len(low):
+        mid = len(result.q) // 2
+        return (View(0, f"t = {t[0]:.2f} s (start)"),
+                View(mid, f"t = {t[mid]:.2f} s (middle)", whole_cell=True))
+
+    def at(k, what, highlight, whole):
+        s = int(result.clearance_sample[k])
+        return View(s, f"t = {t[s]:.2f} s: {what} {1e3 * low[k]:.1f} mm\n"
+                       f"{pairs[k][0]} - {pairs[k][1]}", highlight, whole)
+
+    k = int(np.argmin(low))
+    close = at(k, "tightest clearance", tuple(pairs[k]), False)
+    names = {b["name"] for b in result.bodies}
+    outer = [i for i, (_, other) in enumerate(pairs) if other not in names]
+    if not outer:
+        return close, View(0, f"t = {t[0]:.2f} s (start)", whole_cell=True)
+    e = min(outer, key=lambda i: low[i])
+    return close, at(e, "tightest clearance to the environment", (pairs[e][0],), True)
+
+
+def placed(reader: ResultsReader, result, samples):
+    """(bodies, radii, a, b, joints): endpoints a, b (S, nb, 3) and the frame origins with
+    the tool point (S, n + 2, 3) at the given samples."""
+    from .bodies import frames_at
+    from .results.robot import chain_of
+    from .symbolic import build_model
+
+    bodies, radii = stored_bodies(reader, result)
+    chain, rho = chain_of(result)
+    frames, t_ee = frames_at(build_model(chain), result.q[list(samples)], rho)
+    a, b = bodies.endpoints(frames, t_ee)
+    joints = np.concatenate([frames[:, :, :3, 3], t_ee[:, None, :3, 3]], axis=1)
+    return bodies, radii, a, b, joints
+
+
+def _mesh_points(a, b, radii) -> np.ndarray:
+    return np.vstack([np.stack(draw.capsule_mesh(pa, pb, r), -1).reshape(-1, 3)
+                      for pa, pb, r in zip(a, b, radii)] or [np.zeros((0, 3))])
+
+
+def plot_sketch(reader: ResultsReader, name: str, out: Path, poses: int = 8) -> Path:
+    from .plots import _plt
+
+    plt = _plt()
+    r = reader.structure(name)
+    env = reader.environment[0]
+    panels = views(reader, r)
+    ghosts = list(np.linspace(0, len(r.q) - 1, poses).astype(int))
+    bodies, radii, a, b, joints = placed(reader, r, [v.sample for v in panels] + ghosts)
+    traj = reader.trajectory["position"]
+    near = [traj, joints.reshape(-1, 3)]
+    near += [draw.obstacle_points(ob) for ob in env.obstacles]
+    if env.floor_z_m is not None:
+        near.append([[traj[0, 0], traj[0, 1], env.floor_z_m]])
+    planar = str(r.structure.get("ee_dof", "")) == "110001"  # 2T1R: x, y and the yaw
+    azim = draw.side_azimuth(np.vstack(near[:2]), traj.mean(axis=0))
+    fig = plt.figure(figsize=(12, 6.2))
+    for k, view in enumerate(panels):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        ax.set_proj_type("ortho")
+        shown = near + [_mesh_points(a[k], b[k], radii)]
+        if view.whole_cell and env.space is not None:
+            shown.append(draw.space_edges(env.space).reshape(-1, 3))
+        xy = draw.equal_axes(ax, np.vstack(shown))
+        draw.draw_environment(ax, env, xy)
+        ax.plot(*traj.T, color="tab:orange", lw=1.5)
+        for g in range(len(panels), len(joints)):
+            ax.plot(*joints[g].T, "-", color="0.5", lw=0.6, alpha=0.6)
+        draw.draw_bodies(ax, bodies, a[k], b[k], radii, view.highlight)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_zlabel("z (m)")
+        ax.view_init(elev=20, azim=azim)
+        if planar:
+            ax.view_init(elev=90, azim=-90)
+            ax.set_zticks([])
+            ax.set_zlabel("")
+        ax.set_title(view.title, fontsize=9)
+    fig.suptitle(f"{name}: bodies to scale" + ("" if env.empty else " in the work cell"))
+    fig.legend(handles=draw.legend_handles(bodies, env), loc="lower center", ncol=8,
+               fontsize=8, frameon=False)
+    path = out / f"{name}_sketch.png"
+    fig.savefig(path, dpi=110)  # no tight_layout: it fights 3-D axes
+    plt.close(fig)
+    return path

@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .bodies import BodyKind, Environment, ShapeKind, SpaceKind
+from .bodies import Environment, ShapeKind, SpaceKind
 from .chain import rot_rpy
 
-COLOURS = {BodyKind.LINK: "tab:blue", BodyKind.TOOL: "tab:gray",
-           BodyKind.PAYLOAD: "gold", BodyKind.DRIVE: "midnightblue"}
+COLOURS = {"link": "tab:blue", "tool": "tab:gray", "payload": "gold", "drive": "slateblue",
+           "motor": "midnightblue", "transmission": "darkorange"}
 OBSTACLE, FLOOR, SPACE, CLOSEST = "sienna", "darkseagreen", "tab:green", "tab:red"
 N_AROUND = 24
 
@@ -78,14 +78,15 @@ def _surface(ax, grids, gid, colour, alpha, clip=False):
     return art
 
 
-def draw_bodies(ax, bodies, a, b, radii, highlight=(), alpha: float = 0.9) -> list:
-    """Every body of `bodies` (a RobotBodies) with world endpoints a, b (nb, 3) and radii
-    (nb,): capsules, drive housings as cylinders; bodies named in `highlight` in red."""
+def draw_bodies(ax, bodies, a, b, highlight=(), alpha: float = 0.9) -> list:
+    """Every body (name, kind, shape "capsule" or "cylinder", radius_m) with world endpoints
+    a, b (nb, 3); bodies named in `highlight` in red."""
     arts = []
-    for body, pa, pb, r in zip(bodies.bodies, a, b, radii):
-        colour = CLOSEST if body.name in highlight else COLOURS[body.kind]
-        mesh = cylinder_mesh if body.kind is BodyKind.DRIVE else capsule_mesh
-        arts.append(_surface(ax, mesh(pa, pb, float(r)), f"body {body.name}", colour, alpha))
+    for body, pa, pb in zip(bodies, a, b):
+        colour = CLOSEST if body.name in highlight else COLOURS.get(body.kind, "tab:blue")
+        mesh = cylinder_mesh if body.shape == "cylinder" else capsule_mesh
+        arts.append(_surface(ax, mesh(pa, pb, body.radius_m), f"body {body.name}", colour,
+                             alpha))
     return arts
 
 
@@ -128,10 +129,10 @@ def legend_handles(bodies, env: Environment) -> list:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    kinds = [k for k in BodyKind if any(b.kind is k for b in bodies.bodies)]
+    kinds = [k for k in COLOURS if any(b.kind == k for b in bodies)]
     out = [Line2D([], [], color="tab:orange", label="trajectory"),
            Line2D([], [], color="0.5", lw=0.6, label="along the trajectory")]
-    out += [Patch(color=COLOURS[k], label=k.value) for k in kinds]
+    out += [Patch(color=COLOURS[k], label=k) for k in kinds]
     out.append(Patch(color=CLOSEST, label="tightest pair"))
     if env.obstacles:
         out.append(Patch(color=OBSTACLE, alpha=0.45, label="obstacle"))

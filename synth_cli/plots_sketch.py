@@ -29,19 +29,33 @@ class View:
     whole_cell: bool = False
 
 
-def stored_bodies(reader: ResultsReader, result):
-    """(RobotBodies, radii (nb,)) of a stored design: the bodies of its chain with the stored
-    radii (`bodies` attribute; the nominal ones of the run where none are stored)."""
+@dataclass(frozen=True)
+class _Body:
+    name: str
+    kind: str
+    shape: str
+    radius_m: float
+
+
+def placed(reader: ResultsReader, result, samples):
+    """(bodies, a, b, joints): the stored design's bodies, their world endpoints a, b
+    (S, nb, 3) and the frame origins with the tool point (S, n + 2, 3) at the samples."""
     import json
 
-    from .bodies import RobotBodies
+    from .bodies import RobotBodies, frames_at
     from .results.robot import chain_of
+    from .symbolic import build_model
 
-    settings = reader.environment[1]
+    chain, rho = chain_of(result)
     com = json.loads(reader.task_text).get("payload", {}).get("com_m", (0.0, 0.0, 0.0))
-    bodies = RobotBodies(chain_of(result)[0], settings, com)
+    robot = RobotBodies(chain, reader.environment[1], com)
     stored = {b["name"]: float(b["radius_m"]) for b in result.bodies}
-    return bodies, np.array([stored.get(b.name, b.radius_m) for b in bodies.bodies])
+    bodies = [_Body(b.name, b.kind.value, "capsule", stored.get(b.name, b.radius_m))
+              for b in robot.bodies]
+    frames, t_ee = frames_at(build_model(chain), result.q[list(samples)], rho)
+    a, b = robot.endpoints(frames, t_ee)
+    joints = np.concatenate([frames[:, :, :3, 3], t_ee[:, None, :3, 3]], axis=1)
+    return bodies, a, b, joints
 
 
 def views(reader: ResultsReader, result) -> tuple[View, View]:
@@ -69,27 +83,36 @@ def views(reader: ResultsReader, result) -> tuple[View, View]:
     return close, at(e, "tightest clearance to the environment", (pairs[e][0],), True)
 
 
-def placed(reader: ResultsReader, result, samples):
-    """(bodies, radii, a, b, joints): endpoints a, b (S, nb, 3) and the frame origins with
-    the tool point (S, n + 2, 3) at the given samples."""
-    from .bodies import frames_at
-    from .results.robot import chain_of
-    from .symbolic import build_model
-
-    bodies, radii = stored_bodies(reader, result)
-    chain, rho = chain_of(result)
-    frames, t_ee = frames_at(build_model(chain), result.q[list(samples)], rho)
-    a, b = bodies.endpoints(frames, t_ee)
-    joints = np.concatenate([frames[:, :, :3, 3], t_ee[:, None, :3, 3]], axis=1)
-    return bodies, radii, a, b, joints
+def _mesh_points(bodies, a, b) -> np.ndarray:
+    return np.vstack([np.stack(draw.capsule_mesh(pa, pb, body.radius_m), -1).reshape(-1, 3)
+                      for body, pa, pb in zip(bodies, a, b)] or [np.zeros((0, 3))])
 
 
-def _mesh_points(a, b, radii) -> np.ndarray:
-    return np.vstack([np.stack(draw.capsule_mesh(pa, pb, r), -1).reshape(-1, 3)
-                      for pa, pb, r in zip(a, b, radii)] or [np.zeros((0, 3))])
+def _panel(ax, view, k, env, bodies, a, b, joints, traj, near, azim, planar) -> None:
+    ax.set_proj_type("ortho")
+    shown = near + [_mesh_points(bodies, a[k], b[k])]
+    if view.whole_cell and env.space is not None:
+        shown.append(draw.space_edges(env.space).reshape(-1, 3))
+    xy = draw.equal_axes(ax, np.vstack(shown))
+    draw.draw_environment(ax, env, xy)
+    ax.plot(*traj.T, color="tab:orange", lw=1.5)
+    for ghost in joints:
+        ax.plot(*ghost.T, "-", color="0.5", lw=0.6, alpha=0.6)
+    draw.draw_bodies(ax, bodies, a[k], b[k], view.highlight)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.view_init(elev=20, azim=azim)
+    if planar:  # the motion plane, seen from above
+        ax.view_init(elev=90, azim=-90)
+        ax.set_zticks([])
+        ax.set_zlabel("")
+    ax.set_title(view.title, fontsize=9)
 
 
-def plot_sketch(reader: ResultsReader, name: str, out: Path, poses: int = 8) -> Path:
+def sketch_figure(reader: ResultsReader, name: str, poses: int = 8):
+    """(figure, views): the two panels (`views`) with `poses` stick figures along the
+    trajectory."""
     from .plots import _plt
 
     plt = _plt()
@@ -97,40 +120,28 @@ def plot_sketch(reader: ResultsReader, name: str, out: Path, poses: int = 8) -> 
     env = reader.environment[0]
     panels = views(reader, r)
     ghosts = list(np.linspace(0, len(r.q) - 1, poses).astype(int))
-    bodies, radii, a, b, joints = placed(reader, r, [v.sample for v in panels] + ghosts)
+    bodies, a, b, joints = placed(reader, r, [v.sample for v in panels] + ghosts)
     traj = reader.trajectory["position"]
-    near = [traj, joints.reshape(-1, 3)]
-    near += [draw.obstacle_points(ob) for ob in env.obstacles]
+    near = [traj, joints.reshape(-1, 3)] + [draw.obstacle_points(ob) for ob in env.obstacles]
     if env.floor_z_m is not None:
-        near.append([[traj[0, 0], traj[0, 1], env.floor_z_m]])
-    planar = str(r.structure.get("ee_dof", "")) == "110001"  # 2T1R: x, y and the yaw
+        near.append(np.array([[traj[0, 0], traj[0, 1], env.floor_z_m]]))
     azim = draw.side_azimuth(np.vstack(near[:2]), traj.mean(axis=0))
+    planar = str(r.structure.get("ee_dof", "")) == "110001"  # 2T1R: x, y and the yaw
     fig = plt.figure(figsize=(12, 6.2))
     for k, view in enumerate(panels):
-        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
-        ax.set_proj_type("ortho")
-        shown = near + [_mesh_points(a[k], b[k], radii)]
-        if view.whole_cell and env.space is not None:
-            shown.append(draw.space_edges(env.space).reshape(-1, 3))
-        xy = draw.equal_axes(ax, np.vstack(shown))
-        draw.draw_environment(ax, env, xy)
-        ax.plot(*traj.T, color="tab:orange", lw=1.5)
-        for g in range(len(panels), len(joints)):
-            ax.plot(*joints[g].T, "-", color="0.5", lw=0.6, alpha=0.6)
-        draw.draw_bodies(ax, bodies, a[k], b[k], radii, view.highlight)
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
-        ax.set_zlabel("z (m)")
-        ax.view_init(elev=20, azim=azim)
-        if planar:
-            ax.view_init(elev=90, azim=-90)
-            ax.set_zticks([])
-            ax.set_zlabel("")
-        ax.set_title(view.title, fontsize=9)
+        _panel(fig.add_subplot(1, 2, k + 1, projection="3d"), view, k, env, bodies, a, b,
+               joints[len(panels):], traj, near, azim, planar)
     fig.suptitle(f"{name}: bodies to scale" + ("" if env.empty else " in the work cell"))
     fig.legend(handles=draw.legend_handles(bodies, env), loc="lower center", ncol=8,
                fontsize=8, frameon=False)
+    return fig, panels
+
+
+def plot_sketch(reader: ResultsReader, name: str, out: Path, poses: int = 8) -> Path:
+    from .plots import _plt
+
+    fig, _ = sketch_figure(reader, name, poses)
     path = out / f"{name}_sketch.png"
     fig.savefig(path, dpi=110)  # no tight_layout: it fights 3-D axes
-    plt.close(fig)
+    _plt().close(fig)
     return path

@@ -15,7 +15,7 @@ from .options import results_argument
               help="Structures to plot in detail (default: the best one).")
 def plot(results, out_dir, names):
     """Plot the ranking and, for the best (or the named) structures, torques, speeds,
-    operating points and a sketch of the robot along the trajectory."""
+    operating points and the robot with its bodies to scale in its work cell."""
     from ..plots import plot_results
 
     for path in plot_results(results, out_dir, list(names) or None):

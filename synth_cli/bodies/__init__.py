@@ -2,10 +2,12 @@
 results, the plots and the URDF export use this package)."""
 
 from .robot import (Body, BodyKind, Clearances, RadiusBudget, RobotBodies, frames_at,
-                    radius_budgets, with_radii)
+                    place_points, radius_budgets, rest_origin, with_radii)
 from .shapes import (BodySettings, Environment, InstallationSpace, Obstacle, ShapeKind,
                      SpaceKind)
+from .design import DesignBodies, DesignBody, StoredSettings, design_bodies, stored_settings
 
-__all__ = ["Body", "BodyKind", "BodySettings", "Clearances", "Environment",
-           "InstallationSpace", "Obstacle", "RobotBodies", "ShapeKind", "SpaceKind",
-           "frames_at", "RadiusBudget", "radius_budgets", "with_radii"]
+__all__ = ["Body", "BodyKind", "BodySettings", "Clearances", "DesignBodies", "DesignBody",
+           "Environment", "InstallationSpace", "Obstacle", "RobotBodies", "ShapeKind",
+           "SpaceKind", "StoredSettings", "design_bodies", "frames_at", "place_points",
+           "RadiusBudget", "radius_budgets", "rest_origin", "stored_settings", "with_radii"]

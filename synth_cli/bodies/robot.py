@@ -56,6 +56,33 @@ class Body:
     frame_b: int
     point_b: tuple[float, float, float]
     length_m: float = 0.0  # drive housing length (the cylinder); 0 for the others
+    rest_a: bool = False  # point_a is in the rest frame of frame_a (see `rest_origin`)
+    rest_b: bool = False
+
+
+def rest_origin(frame, previous, dot=None):
+    """Origin of the rest frame of a prismatic joint's frame k: frame k slid along its z axis
+    to the point of that axis closest to O_{k-1} (the origin of `previous`, frame k-1). It is
+    fixed on link k-1 for every q_k, and the same in any joint coordinates (numpy (..., 4, 4),
+    or CasADi 4 x 4 with dot: the backend's dot product of 3-vectors)."""
+    if dot is not None:
+        o, z = frame[:3, 3], frame[:3, 2]
+        return o + dot(previous[:3, 3] - o, z) * z
+    o, z = frame[..., :3, 3], frame[..., :3, 2]
+    s = np.einsum("...i,...i->...", previous[..., :3, 3] - o, z)
+    return o + s[..., None] * z
+
+
+def place_points(body: Body, allf) -> tuple[np.ndarray, np.ndarray]:
+    """World endpoints of one body from the frames (n + 2, 4, 4) of one configuration (the
+    base and link frames, then the end-effector frame)."""
+    out = []
+    for fi, pt, rest in ((body.frame_a, body.point_a, body.rest_a),
+                         (body.frame_b, body.point_b, body.rest_b)):
+        f = allf[fi]
+        origin = rest_origin(f, allf[fi - 1]) if rest else f[:3, 3]
+        out.append(f[:3, :3] @ np.asarray(pt, float) + origin)
+    return out[0], out[1]
 
 
 def _zero_offset(chain: Chain, i: int) -> bool:
@@ -131,14 +158,19 @@ class RobotBodies:
         end-effector frames (S, 4, 4)."""
         allf = np.concatenate([np.asarray(frames, float),
                                np.asarray(t_ee, float)[:, None]], axis=1)
-        def place(fi, pts):
+        def place(fi, pts, rest):
             f = allf[:, fi]  # (S, nb, 4, 4)
-            return np.einsum("sbij,bj->sbi", f[..., :3, :3], pts) + f[..., :3, 3]
+            origin = f[..., :3, 3]
+            if any(rest):
+                prev = allf[:, [max(k - 1, 0) for k in fi]]
+                origin = np.where(np.array(rest)[:, None], rest_origin(f, prev), origin)
+            return np.einsum("sbij,bj->sbi", f[..., :3, :3], pts) + origin
         fa = [b.frame_a for b in self.bodies]
         fb = [b.frame_b for b in self.bodies]
         pa = np.array([b.point_a for b in self.bodies]).reshape(-1, 3)
         pb = np.array([b.point_b for b in self.bodies]).reshape(-1, 3)
-        return place(fa, pa), place(fb, pb)
+        return (place(fa, pa, [b.rest_a for b in self.bodies]),
+                place(fb, pb, [b.rest_b for b in self.bodies]))
 
     def clearances(self, a: np.ndarray, b: np.ndarray, env: Environment | None,
                    radii: np.ndarray | None = None) -> "Clearances":
@@ -261,4 +293,4 @@ def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
 
 
 __all__ = ["Body", "BodyKind", "Clearances", "RadiusBudget", "RobotBodies", "frames_at",
-           "radius_budgets", "with_radii"]
+           "place_points", "radius_budgets", "rest_origin", "with_radii"]

@@ -22,7 +22,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..bodies import RobotBodies
+from ..bodies import RobotBodies, rest_origin
 from ..bodies.shapes import Environment, ShapeKind, SpaceKind
 
 COVER_POINTS = 5
@@ -76,11 +76,13 @@ def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> c
     `ChainModel.fk` output), t_ee: SX 4 x 4."""
     allf = [frames[:, 4 * k:4 * k + 4] for k in range(frames.shape[1] // 4)] + [t_ee]
 
-    def point(fi, pt):
+    def point(fi, pt, rest):
         f = allf[fi]
-        return f[:3, :3] @ ca.DM(pt) + f[:3, 3]
+        origin = rest_origin(f, allf[fi - 1], ca.dot) if rest else f[:3, 3]
+        return f[:3, :3] @ ca.DM(pt) + origin
 
-    ends = [(point(b.frame_a, b.point_a), point(b.frame_b, b.point_b)) for b in bodies.bodies]
+    ends = [(point(b.frame_a, b.point_a, b.rest_a), point(b.frame_b, b.point_b, b.rest_b))
+            for b in bodies.bodies]
     r = bodies.radii
     safety = env.safety_distance_m + NLP_MARGIN_M
     g = []

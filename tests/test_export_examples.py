@@ -26,7 +26,7 @@ def _robots(path):
     task = json.loads(r.task_text)
     for name in ok:
         s = r.structure(name)
-        yield r, s, to_urdf(s, joint_limits_of(s, task))
+        yield r, s, to_urdf(s, joint_limits_of(s, task), r)
 
 
 def check_tool_frame_on_the_trajectory(path):
@@ -45,44 +45,67 @@ def check_tool_frame_on_the_trajectory(path):
                                    err_msg=s.name)
 
 
+def _by_body(model, geom, parts):
+    """Pinocchio's objects (named <link>_<k> in document order) -> the `to_urdf` parts."""
+    count, named = {}, {}
+    for p in parts:
+        k = count.get(p.link, 0)
+        count[p.link] = k + 1
+        named[f"{'base_link' if p.link == 0 else f'link{p.link}'}_{k}"] = p
+    return [named[o.name] for o in geom.geometryObjects]
+
+
 def check_geometry(path):
-    """Pinocchio's collision and visual models of the URDF: one cylinder per tube (its ends at
-    O_i and O_{i+1}, the end-effector origin for the last link) and two per joint (motor and
-    transmission, centred on the joint origin, along the joint axis), with the stored sizes;
-    positions at q = 0 as in the inertia model."""
+    """Pinocchio's collision and visual models of the URDF: per body of
+    `synth_cli.bodies.design_bodies` its parts (a capsule: a cylinder and two end spheres of
+    its radius; a housing: a cylinder) with the stored sizes, where the bodies are at q = 0.
+    Link i's capsule runs from O_i to O_{i+1} (the end-effector origin for the last link),
+    with the tube's outer radius; the motor and the transmission of joint j are centred on
+    O_j along the joint axis."""
+    from synth_cli.export.bodies import robot_parts
+
     for r, s, text in _robots(path):
         model = pin.buildModelFromXML(text)
         data = model.createData()
         n = model.nq
-        tubes = np.flatnonzero(np.isfinite(s.tubes["outer_diameter_m"]))
+        parts = robot_parts(s, r)
+        q = np.zeros(n)
+        pin.framesForwardKinematics(model, data, q)
+        frames = [data.oMf[model.getFrameId("base_link")].homogeneous] + \
+            [data.oMi[j].homogeneous for j in range(1, n + 1)]
+        ends = [f[:3, 3] for f in frames[1:]] + [data.oMf[model.getFrameId("ee")].translation]
         for kind in (pin.GeometryType.COLLISION, pin.GeometryType.VISUAL):
             geom = pin.buildGeomFromUrdfString(model, text, kind)
-            assert geom.ngeoms == len(tubes) + 2 * n, s.name
-            q = np.zeros(n)   # bodies are placed at q = 0 (a prismatic joint's far end moves)
-            pin.framesForwardKinematics(model, data, q)
+            assert geom.ngeoms == len(parts), s.name
             gdata = geom.createData()
             pin.updateGeometryPlacements(model, data, geom, gdata, q)
-            ends = [data.oMi[j].translation for j in range(1, n + 1)]
-            ends.append(data.oMf[model.getFrameId("ee")].translation)
-            by_link = {}
-            for obj, place in zip(geom.geometryObjects, gdata.oMg):
-                by_link.setdefault(obj.parentJoint, []).append((obj.geometry, place))
-            for i in range(n):
-                # body i: the tube of link i (if any, written first), joint i+1's drive
-                bodies = by_link[i][1:] if i - 1 in tubes else by_link[i]
-                axis = (data.oMi[i + 1].rotation[:, 2])
-                for part, (cyl, place) in zip(("motor", "transmission"), bodies[:2]):
-                    assert cyl.radius == pytest.approx(s.drives[f"{part}_diameter_m"][i] / 2)
-                    assert 2 * cyl.halfLength == pytest.approx(s.drives[f"{part}_length_m"][i])
-                    np.testing.assert_allclose(place.translation, ends[i], atol=1e-9)
+            placed = {}
+            for part, obj, place in zip(_by_body(model, geom, parts), geom.geometryObjects,
+                                        gdata.oMg):
+                g = obj.geometry
+                assert g.radius == pytest.approx(part.radius_m, rel=1e-12), part.name
+                if part.shape == "cylinder":
+                    assert 2 * g.halfLength == pytest.approx(part.length_m, rel=1e-12)
+                placed[part.name] = (g, place)
+            for i in range(n + 1):  # link capsules
+                if f"link{i}" not in placed:
+                    continue
+                for end, want in (("a", frames[i][:3, 3]), ("b", ends[i])):
+                    if f"link{i}_{end}" in placed:
+                        np.testing.assert_allclose(placed[f"link{i}_{end}"][1].translation,
+                                                   want, atol=1e-9, err_msg=s.name)
+                if 1 <= i and np.isfinite(s.tubes["outer_diameter_m"][i - 1]):
+                    assert placed[f"link{i}"][0].radius == pytest.approx(
+                        s.tubes["outer_diameter_m"][i - 1] / 2)
+            for j in range(1, n + 1):  # housings
+                axis = frames[j][:3, 2]
+                for part in ("motor", "transmission"):
+                    cyl, place = placed[f"drive{j}_{part}"]
+                    assert cyl.radius == pytest.approx(s.drives[f"{part}_diameter_m"][j - 1] / 2)
+                    assert 2 * cyl.halfLength == pytest.approx(
+                        s.drives[f"{part}_length_m"][j - 1])
+                    np.testing.assert_allclose(place.translation, frames[j][:3, 3], atol=1e-9)
                     assert abs(place.rotation[:, 2] @ axis) == pytest.approx(1.0)
-            for i in tubes:
-                cyl, place = by_link[i + 1][0]
-                half = cyl.halfLength * place.rotation[:, 2]
-                got = sorted([tuple(place.translation - half), tuple(place.translation + half)])
-                want = sorted([tuple(ends[i]), tuple(ends[i + 1])])
-                np.testing.assert_allclose(got, want, atol=1e-9, err_msg=s.name)
-                assert cyl.radius == pytest.approx(s.tubes["outer_diameter_m"][i] / 2)
 
 
 def check_mujoco_inverse_dynamics(path, n_samples=9):
@@ -112,7 +135,7 @@ def test_tool_frame_on_the_trajectory(example_results, task):
 
 
 @pytest.mark.parametrize("task", TASKS)
-def test_urdf_geometry_is_the_stored_tubes_and_housings(example_results, task):
+def test_urdf_geometry_is_the_stored_bodies_and_housings(example_results, task):
     check_geometry(example_results(task))
 
 

@@ -12,9 +12,11 @@ export, the animation and the plots.
   the motor and the transmission (`design/drives`), solid cylinders coaxial with z_j, centred
   at O_j at q_j = 0, on link j-1 (joint 1's on the base): where `design/delta` puts them.
 
-Each body sits on one link (`link`: 0 = base, i = link i, the URDF's `base_link`/`link<i>`,
-the lowest of its `links`) with its axis endpoints a, b in that link's frame (MDH frame i) at
-q = 0. `DesignBodies.world(q)` places every body at any q (the checked ones exactly as loop 2
+Each body sits on one link (`link`: 0 = base, i = link i, the URDF's `base_link`/`link<i>`:
+the lowest frame its ends are given in; a drive capsule on the frame of its joint) with its
+axis endpoints a, b in that link's frame (MDH frame i) at q = 0. Every body is rigid on that
+link except a link capsule that runs to the origin of a prismatic joint's frame (`rigid`
+False: it changes length with q; a, b are its ends at q = 0, the segment of loop 3's tube). `DesignBodies.world(q)` places every body at any q (the checked ones exactly as loop 2
 and the checks do); `clearances(q)` gives synth's exact clearances of the design. Checked
 bodies come first, in `robot.bodies` order.
 
@@ -31,6 +33,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..chain import JointType
 from .robot import BodyKind, Clearances, RobotBodies, frames_at, place_points
 from .shapes import (BodySettings, Environment, InstallationSpace, Obstacle, ShapeKind,
                      SpaceKind)
@@ -60,6 +63,7 @@ class DesignBody:
     radius_m: float
     shape: str
     checked: bool
+    rigid: bool = True  # False: synth's capsule changes with q (see `carried_bodies`)
 
     @property
     def length_m(self) -> float:
@@ -170,6 +174,9 @@ def design_bodies(result, stored=None) -> DesignBodies:
     robot = RobotBodies(chain, settings, stored.payload_com_m)
     radii = robot.radii.copy()
     tubes = (result.tubes or {}).get("outer_diameter_m")
+    front = getattr(result, "pareto", None)
+    if tubes is None and front is not None and len(front):  # row 0 is the stored design
+        tubes = front.tube_outer_diameter_m[0]
     for k, body in enumerate(robot.bodies):
         if body.name in listing:
             radii[k] = listing[body.name]["radius_m"]
@@ -185,19 +192,36 @@ def design_bodies(result, stored=None) -> DesignBodies:
 
 def carried_bodies(robot: RobotBodies, rho, radii=None) -> tuple[DesignBody, ...]:
     """synth's checked bodies of `robot` at rho, each in the frame of the link that carries
-    it (the lowest of its links), with these radii (default: `robot.radii`)."""
+    it, with these radii (default: `robot.radii`), at q = 0. A body is rigid on that link
+    unless it is a link capsule whose far end is the origin of a prismatic joint's frame: it
+    runs to the moving carriage, changes length with q and is given at q = 0 (the segment of
+    loop 3's tube of that link)."""
     n = robot.chain.n
     radii = robot.radii if radii is None else np.asarray(radii, float)
     frames, t_ee = frames_at(_model(robot.chain), np.zeros((1, n)), rho)
     allf = np.concatenate([frames, t_ee[:, None]], axis=1)[0]
     out = []
     for k, body in enumerate(robot.bodies):
-        link = min(body.links)
+        ends = ((body.frame_a, body.point_a, body.rest_a), (body.frame_b, body.point_b,
+                                                             body.rest_b))
+        link = min(min(f - 1 if rest else f, n) for f, _, rest in ends)
         inv = np.linalg.inv(allf[link])
-        ends = [inv[:3, :3] @ w + inv[:3, 3] for w in place_points(body, allf)]
-        out.append(DesignBody(body.name, body.kind.value, link, ends[0], ends[1],
-                              float(radii[k]), "capsule", True))
+        local = [inv[:3, :3] @ w + inv[:3, 3] for w in place_points(body, allf)]
+        rigid = all(_rigid_on(robot.chain, f, p, rest, link) for f, p, rest in ends)
+        out.append(DesignBody(body.name, body.kind.value, link, local[0], local[1],
+                              float(radii[k]), "capsule", True, rigid))
     return tuple(out)
+
+
+def _rigid_on(chain, frame: int, point, rest: bool, link: int) -> bool:
+    """Whether `point` of `frame` (or of its rest frame) is fixed in the frame of `link` for
+    every q: the same frame, the end-effector frame on link n, a rest frame on the link
+    before, or a point on the axis of a revolute joint `frame` = link + 1."""
+    n = chain.n
+    if frame == link or (frame == n + 1 and link == n) or (rest and frame == link + 1):
+        return True
+    return (frame == link + 1 and chain.joints[frame - 1].type is JointType.R
+            and point[0] == 0.0 and point[1] == 0.0)
 
 
 def _housings(result, chain, allf) -> list[DesignBody]:

@@ -27,7 +27,7 @@ def export_urdf(results, name, output):
     if r.status is not Status.OK:
         raise ConfigError(f"{results}: structure {name} has no design ({r.status.value}: "
                           f"{r.message})")
-    text = to_urdf(r, joint_limits_of(r, json.loads(reader.task_text)))
+    text = to_urdf(r, joint_limits_of(r, json.loads(reader.task_text)), reader)
     out = Path(output)
     if not out.parent.is_dir():
         raise ConfigError(f"{output}: folder {out.parent} does not exist")

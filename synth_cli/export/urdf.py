@@ -3,8 +3,9 @@
 Tree: `world` -> fixed joint `base_joint` (the base placement) -> `base_link` -> joints
 `joint1..n` (revolute or prismatic about local z; origin = the constant part of the MDH
 transform) -> links `link1..n` (inertial from delta) -> fixed joint `ee_joint` -> `ee`.
-Each link (and `base_link`) carries its tubes and drive housings (`bodies.robot_cylinders`) as
-a coloured `<visual>` and a `<collision>` cylinder.
+Each link (and `base_link`) carries the bodies on it (`bodies.robot_parts`, from
+`synth_cli.bodies.design_bodies`): synth's checked capsules as a cylinder and two end spheres,
+the drive housings as cylinders, each as a coloured `<visual>` and a `<collision>` element.
 The motor rotor and gear-input inertia reflected to joint i (`design/rotor_inertia`) has no
 URDF element; it is written as `<synth:armature value="..."/>` inside the joint (ignored by
 URDF parsers; set Pinocchio's `model.armature` from it, see `read_armature`).
@@ -21,7 +22,7 @@ from ..chain import JointType
 from ..results.record import StructureResult
 from ..results.robot import joints_of, rpy
 from ..symbolic.inertia import delta_to_barycentric
-from .bodies import COLOURS, robot_cylinders
+from .bodies import COLOURS, robot_parts
 
 NS = "https://github.com/synth/urdf"
 
@@ -41,20 +42,25 @@ def _inertial(link: ET.Element, delta_i: np.ndarray) -> None:
                   izz=f"{ic[2, 2]:.17g}")
 
 
-def _bodies(link: ET.Element, cylinders) -> None:
-    for c in cylinders:
+def _bodies(link: ET.Element, parts) -> None:
+    for p in parts:
         for tag in ("visual", "collision"):
-            el = ET.SubElement(link, tag, name=f"{link.get('name')}_{c.kind}")
-            _origin(el, c.transform())
+            el = ET.SubElement(link, tag, name=p.name)
+            _origin(el, p.pose)
             geometry = ET.SubElement(el, "geometry")
-            ET.SubElement(geometry, "cylinder", radius=f"{c.radius_m:.17g}",
-                          length=f"{c.length_m:.17g}")
+            if p.shape == "sphere":
+                ET.SubElement(geometry, "sphere", radius=f"{p.radius_m:.17g}")
+            else:
+                ET.SubElement(geometry, "cylinder", radius=f"{p.radius_m:.17g}",
+                              length=f"{p.length_m:.17g}")
             if tag == "visual":
-                ET.SubElement(el, "material", name=f"synth_{c.kind}")
+                ET.SubElement(el, "material", name=f"synth_{p.kind}")
 
 
-def to_urdf(result: StructureResult, joint_limits=None) -> str:
-    """URDF text. joint_limits: per joint (lower, upper, effort, velocity); generous defaults."""
+def to_urdf(result: StructureResult, joint_limits=None, stored=None) -> str:
+    """URDF text. joint_limits: per joint (lower, upper, effort, velocity); generous defaults.
+    stored: the results file's body settings (a `ResultsReader` or
+    `synth_cli.bodies.StoredSettings`; see `design_bodies`)."""
     if result.delta is None or result.rho is None or result.base is None:
         raise ValueError(f"structure {result.name} has no final design to export")
     joints = joints_of(result)
@@ -62,12 +68,12 @@ def to_urdf(result: StructureResult, joint_limits=None) -> str:
     n = len(joints)
     ET.register_namespace("synth", NS)
     robot = ET.Element("robot", name=result.name)
-    cylinders = robot_cylinders(result)
+    parts = robot_parts(result, stored)
     for kind, rgba in COLOURS.items():
         ET.SubElement(ET.SubElement(robot, "material", name=f"synth_{kind}"), "color",
                       rgba=" ".join(f"{v:g}" for v in rgba))
     ET.SubElement(robot, "link", name="world")
-    _bodies(ET.SubElement(robot, "link", name="base_link"), [c for c in cylinders if c.link == 0])
+    _bodies(ET.SubElement(robot, "link", name="base_link"), [p for p in parts if p.link == 0])
     base = ET.SubElement(robot, "joint", name="base_joint", type="fixed")
     ET.SubElement(base, "parent", link="world")
     ET.SubElement(base, "child", link="base_link")
@@ -77,7 +83,7 @@ def to_urdf(result: StructureResult, joint_limits=None) -> str:
     for i, joint in enumerate(joints):
         link = ET.SubElement(robot, "link", name=f"link{i + 1}")
         _inertial(link, np.asarray(result.delta)[10 * i:10 * i + 10])
-        _bodies(link, [c for c in cylinders if c.link == i + 1])
+        _bodies(link, [p for p in parts if p.link == i + 1])
         kind = "revolute" if joint.type is JointType.R else "prismatic"
         el = ET.SubElement(robot, "joint", name=f"joint{i + 1}", type=kind)
         ET.SubElement(el, "parent", link=parent)

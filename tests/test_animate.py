@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
-from synth_cli.animation import animate, frame_indices, robot_shapes, stored_geometry
+from synth_cli.animation import animate, design_shapes, frame_indices
 from synth_cli.animation.render import silhouette
 from synth_cli.animation.shapes import endpoints
 from synth_cli.cli.main import main
@@ -84,22 +84,25 @@ def test_progress_is_reported_per_frame(results, tmp_path):
 
 
 def test_bodies_to_scale_and_on_the_path(results):
-    """Links are tubes of the stored outer diameter; the last link ends at the tool point,
-    which follows the trajectory."""
+    """Links are capsules of the stored radius (the tube's outer radius); the last link ends
+    at the tool point, which follows the trajectory; without stored housings the joints are
+    markers."""
     reader = ResultsReader(results)
     r = reader.structure("S3RRP1")
-    od, housing = stored_geometry(r)
     stored = getattr(r, "tubes", None) or {}  # design/tubes, else the front's row 0
-    np.testing.assert_array_equal(od, stored.get("outer_diameter_m",
-                                                 r.pareto.tube_outer_diameter_m[0]))
-    shapes = robot_shapes(3, od, housing)
+    od = stored.get("outer_diameter_m", r.pareto.tube_outer_diameter_m[0])
+    shapes = design_shapes(r, reader)
     tubes = {s.name: s for s in shapes if s.kind == "tube"}
     assert tubes, "the stored design has tubes"
-    for i in range(3):
-        if np.isfinite(od[i]):
-            assert tubes[f"link{i + 1}"].radius_m == pytest.approx(od[i] / 2, rel=1e-15)
-    no_housing = robot_shapes(3, od, None)
-    assert {s.kind for s in no_housing if s.name.startswith("drive")} == {"marker"}
+    listing = {b["name"]: b["radius_m"] for b in r.bodies}
+    for name, s in tubes.items():
+        i = int(name[4:])
+        if i >= 1 and np.isfinite(od[i - 1]):
+            assert s.radius_m == pytest.approx(od[i - 1] / 2, rel=1e-15)
+        if name in listing:
+            assert s.radius_m == listing[name]
+    if not r.drives:
+        assert {s.kind for s in shapes if s.name.startswith("joint")} == {"marker"}
     chain, rho = chain_of(r)
     fk = build_model(chain).fk
     idx = frame_indices(len(r.q), 7)
@@ -112,30 +115,43 @@ def test_bodies_to_scale_and_on_the_path(results):
 
 def test_stored_housings_are_drawn_as_cylinders(results, tmp_path):
     """With housing sizes and tubes stored per joint and link (design/drives, design/tubes),
-    each drive is its motor's and its transmission's cylinder on the joint axis."""
+    each drive is its motor's and its transmission's cylinder on the joint axis, on the link
+    before the joint: the prismatic joint 3's housings stay put when q3 moves."""
     from PIL import Image
 
     reader = ResultsReader(results)
     r = reader.structure("S3RRP1")
     od = np.array([0.03, np.nan, 0.02])
+    r.bodies = []  # radii from the tubes below, not from the stored body list
     r.tubes = {"outer_diameter_m": od}
     r.drives = {"motor_diameter_m": np.array([0.09, 0.09, 0.04]),
                 "motor_length_m": np.array([0.03, 0.03, 0.06]),
                 "transmission_diameter_m": np.array([0.05, 0.05, 0.03]),
                 "transmission_length_m": np.array([0.04, 0.04, 0.2])}
-    tubes, housing = stored_geometry(r)
-    np.testing.assert_array_equal(tubes, od)
-    shapes = {s.name: s for s in robot_shapes(3, tubes, housing)}
-    assert shapes["link1"].radius_m == 0.015 and shapes["link2"].kind == "line"
+    shapes = {s.name: s for s in design_shapes(r, reader)}
+    assert shapes["link1"].radius_m == 0.015 and shapes["link3"].radius_m == 0.01
+    chain, rho = chain_of(r)
+    fk = build_model(chain).fk
+    f0 = np.array(fk(np.zeros(3), rho)[0]).reshape(4, 4, 4).transpose(1, 0, 2)
     for j in (1, 2, 3):
-        parts = [shapes[f"drive{j}_1"], shapes[f"drive{j}_2"]]
-        got = sorted((2 * s.radius_m, s.point_b[2] - s.point_a[2]) for s in parts)
-        want = sorted(zip((r.drives[f"{p}_diameter_m"][j - 1] for p in ("motor", "transmission")),
-                          (r.drives[f"{p}_length_m"][j - 1] for p in ("motor", "transmission"))))
-        np.testing.assert_allclose(got, want, rtol=1e-15)
-        assert all(s.kind == "drive" and s.frame_a == s.frame_b == j
-                   and s.point_a[2] == -s.point_b[2] for s in parts)  # centred at O_j on z_j
-    assert animate(r, reader.trajectory, "2T1R", tmp_path / "h.gif", max_frames=4) == 4
+        rel = np.linalg.inv(f0[j - 1]) @ f0[j]
+        for part in ("motor", "transmission"):
+            s = shapes[f"drive{j}_{part}"]
+            assert s.kind == "drive" and s.frame_a == s.frame_b == j - 1
+            pa, pb = np.array(s.point_a), np.array(s.point_b)
+            assert 2 * s.radius_m == pytest.approx(r.drives[f"{part}_diameter_m"][j - 1])
+            assert np.linalg.norm(pb - pa) == pytest.approx(r.drives[f"{part}_length_m"][j - 1])
+            np.testing.assert_allclose((pa + pb) / 2, rel[:3, 3], atol=1e-12)  # O_j, q = 0
+            assert abs((pb - pa) @ rel[:3, 2]) == pytest.approx(np.linalg.norm(pb - pa))
+    ordered = list(shapes.values())
+    q = np.array([[0.2, 0.3, -0.1], [0.2, 0.3, 0.25]])  # only the prismatic q3 moves
+    fr, te = zip(*[(np.array(f).reshape(4, 4, 4).transpose(1, 0, 2), np.array(e))
+                   for f, e in (fk(x, rho) for x in q)])
+    a, _ = endpoints(ordered, np.array(fr), np.array(te))
+    k = ordered.index(shapes["drive3_motor"])
+    np.testing.assert_allclose(a[0, k], a[1, k], atol=1e-12)
+    assert animate(r, reader.trajectory, "2T1R", tmp_path / "h.gif", max_frames=4,
+                   stored=reader) == 4
     with Image.open(tmp_path / "h.gif") as im:
         assert im.n_frames == 4
 

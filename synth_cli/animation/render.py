@@ -2,8 +2,10 @@
 
 The robot is drawn to scale in one or two orthographic views: the task plane (x-y) for a
 planar task, otherwise a top view (x-y) beside a side view (the vertical plane along the
-horizontal axis in which the robot moves most). Every cylinder (a tube, a drive housing) is
-drawn as its exact silhouette in the view: the convex hull of its two end circles. The
+horizontal axis in which the robot moves most). The bodies are those of
+`synth_cli.bodies.design_bodies` (`shapes.design_shapes`); each is drawn as its exact
+silhouette in the view: a capsule (tube, tool, payload, drive capsule) as the
+convex hull of its two end discs, a cylinder (a drive housing) as that of its two end circles. The
 trajectory's path is drawn, the tool point marked. At most `max_frames` evenly spaced samples
 are drawn (first and last included), so 1000 samples take a few seconds.
 """
@@ -18,9 +20,12 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
-from .shapes import endpoints, robot_shapes, stored_geometry
+from .shapes import design_shapes, endpoints
 
 FORMATS = (".gif", ".mp4")
+# kind -> (face colour, edge colour, z order) of the filled shapes
+FILL = {"tube": ("lightsteelblue", "steelblue", 2), "capsule": ("lightgray", "gray", 2),
+        "drive": ("dimgray", "black", 3)}
 
 
 @dataclass(frozen=True)
@@ -94,6 +99,14 @@ def _hull(p: np.ndarray) -> np.ndarray:
 _CIRCLE = np.linspace(0, 2 * np.pi, 32, endpoint=False)
 
 
+def capsule_silhouette(a, b, radius: float, basis: np.ndarray) -> np.ndarray:
+    """The outline (K x 2) of the capsule of axis a-b (a sphere when a == b) in an
+    orthographic view with the drawing axes `basis` (2 x 3): the hull of two discs."""
+    ring = radius * np.column_stack([np.cos(_CIRCLE), np.sin(_CIRCLE)])
+    ends = np.array([a, b], dtype=float) @ basis.T
+    return _hull(np.vstack([ends[0] + ring, ends[1] + ring]))
+
+
 def silhouette(a, b, radius: float, basis: np.ndarray) -> np.ndarray:
     """The outline (K x 2) of the cylinder of axis a-b and this radius in an orthographic view
     with the drawing axes `basis` (2 x 3)."""
@@ -111,7 +124,8 @@ class _Scene:
     """The figure with its static parts (views, path, axes) drawn once; each frame only the
     robot's artists are drawn over a copy of that background (blitting)."""
 
-    def __init__(self, result, trajectory: dict, dof: str, max_frames: int, dpi: int):
+    def __init__(self, result, trajectory: dict, dof: str, max_frames: int, dpi: int,
+                 stored=None):
         import matplotlib
 
         matplotlib.use("Agg")
@@ -131,7 +145,7 @@ class _Scene:
             frames.append(f.reshape(4, chain.n + 1, 4).transpose(1, 0, 2))
             t_ee.append(e)
         self.tool = np.array(t_ee)[:, :3, 3]
-        self.shapes = robot_shapes(chain.n, *stored_geometry(result))
+        self.shapes = design_shapes(result, stored)
         self.a, self.b = endpoints(self.shapes, np.array(frames), np.array(t_ee))
         path = np.asarray(trajectory["position"], dtype=float)
         self.t = np.asarray(trajectory.get("t", np.arange(len(result.q))), dtype=float)
@@ -156,11 +170,10 @@ class _Scene:
             ax.plot(p2[:, 0], p2[:, 1], color="tab:orange", lw=1.5, label="path", zorder=1)
             artists = []
             for s in self.shapes:
-                if s.kind in ("tube", "drive"):
-                    art = ax.add_patch(Polygon(
-                        np.zeros((3, 2)), closed=True, zorder=3 if s.kind == "drive" else 2,
-                        fc="dimgray" if s.kind == "drive" else "lightsteelblue",
-                        ec="black" if s.kind == "drive" else "steelblue", lw=0.6, alpha=0.9))
+                if s.kind in FILL:
+                    fc, ec, z = FILL[s.kind]
+                    art = ax.add_patch(Polygon(np.zeros((3, 2)), closed=True, zorder=z, fc=fc,
+                                               ec=ec, lw=0.6, alpha=0.9))
                 elif s.kind == "marker":
                     art, = ax.plot([], [], "o", ms=7, mfc="dimgray", mec="black", zorder=4)
                 else:
@@ -187,10 +200,12 @@ class _Scene:
         canvas.restore_region(self.background)
         for view, ax, artists, tool in self.views:
             for s, art, pa, pb in zip(self.shapes, artists, self.a[k], self.b[k]):
-                if s.kind in ("tube", "drive"):
+                if s.kind == "drive":
                     if np.linalg.norm(pb - pa) <= 1e-9:
-                        continue  # a zero-length tube: nothing to draw
+                        continue  # a zero-length cylinder: nothing to draw
                     art.set_xy(silhouette(pa, pb, s.radius_m, view.basis))
+                elif s.kind in FILL:
+                    art.set_xy(capsule_silhouette(pa, pb, s.radius_m, view.basis))
                 else:
                     xy = np.array([pa, pb]) @ view.basis.T
                     art.set_data(xy[:, 0], xy[:, 1])
@@ -209,14 +224,16 @@ class _Scene:
 
 
 def animate(result, trajectory: dict, dof: str, output, *, max_frames: int = 100,
-            fps: int = 20, dpi: int = 80, progress=None) -> int:
+            fps: int = 20, dpi: int = 80, progress=None, stored=None) -> int:
     """Write the animation of a stored result (status ok) to `output` (.gif, or .mp4 with
     ffmpeg); the file appears only when complete. progress: a factory(total) of an object
-    with update() and close(), or None. Returns the number of frames written."""
+    with update() and close(), or None. stored: the results file's body settings (its
+    `ResultsReader`; see `synth_cli.bodies.design_bodies`). Returns the number of frames
+    written."""
     from .encode import write_frames
 
     out = check_output(output)
-    scene = _Scene(result, trajectory, dof, max_frames, dpi)
+    scene = _Scene(result, trajectory, dof, max_frames, dpi, stored)
     bar = progress(len(scene)) if progress is not None else None
 
     def frames():

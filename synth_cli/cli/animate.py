@@ -35,5 +35,5 @@ def animate(results, name, output, max_frames, fps, no_progress):
                           f"{r.message})")
     dof = json.loads(reader.task_text).get("dof", "3T3R")
     n = draw(r, reader.trajectory, dof, output, max_frames=max_frames, fps=fps,
-             progress=bar_factory(not no_progress, desc="frames", unit="frame"))
+             progress=bar_factory(not no_progress, desc="frames", unit="frame"), stored=reader)
     click.echo(f"wrote {output} ({n} frames)")

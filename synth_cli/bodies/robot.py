@@ -4,7 +4,12 @@ Bodies (every one a capsule for the distance computations; see `distance`):
 - link i (i = 0..n): from the origin O_i of frame i to O_{i+1} (to the tool point, the
   end-effector origin, for i = n): the segment loop 3's tube of link i uses. Link 0 is the
   base's offset O_0..O_1. A link whose segment is structurally zero (joint i+1 revolute with
-  b = a = d = 0; the tool point at O_n) has no body.
+  b = a = d = 0; the tool point at O_n) has no body. When joint i+1 is prismatic, O_{i+1}
+  slides along z_{i+1} relative to link i, so this capsule changes length with q_{i+1}: it is
+  the one body that is not rigid on a link. The URDF export (`design`) writes it as it is at
+  q_{i+1} = 0 (loop 3's tube segment); there only it equals the exported geometry. (A rigid
+  alternative, ending at the rest origin of frame i+1 with `rest_b`, was measured to change
+  loop 2's outcomes, e.g. 4 of 10 planar structures at IPOPT's iteration cap: not adopted.)
 - tool: a capsule on link n from O_n to the tool point with its own radius (optional).
 - payload: a sphere at the payload's centre of mass (optional).
 - drive j (j = 1..n): the housing cylinder of radius R and length L centred at O_j along the

@@ -21,6 +21,7 @@ from .chain import rot_rpy
 COLOURS = {"link": "tab:blue", "tool": "tab:gray", "payload": "gold", "drive": "slateblue",
            "motor": "midnightblue", "transmission": "darkorange"}
 OBSTACLE, FLOOR, SPACE, CLOSEST = "sienna", "darkseagreen", "tab:green", "tab:red"
+TRAJECTORY = "black"
 N_AROUND = 24
 
 
@@ -79,14 +80,16 @@ def _surface(ax, grids, gid, colour, alpha, clip=False):
 
 
 def draw_bodies(ax, bodies, a, b, highlight=(), alpha: float = 0.9) -> list:
-    """Every body (name, kind, shape "capsule" or "cylinder", radius_m) with world endpoints
-    a, b (nb, 3); bodies named in `highlight` in red."""
+    """Every body (name, kind, shape "capsule" or "cylinder", radius_m: a `DesignBody`) with
+    world endpoints a, b (nb, 3); bodies named in `highlight` in red; a checked drive capsule
+    translucent around its motor and transmission housings."""
     arts = []
     for body, pa, pb in zip(bodies, a, b):
         colour = CLOSEST if body.name in highlight else COLOURS.get(body.kind, "tab:blue")
         mesh = cylinder_mesh if body.shape == "cylinder" else capsule_mesh
+        seen = alpha / 3 if body.kind == "drive" else alpha  # the housings show through
         arts.append(_surface(ax, mesh(pa, pb, body.radius_m), f"body {body.name}", colour,
-                             alpha))
+                             seen))
     return arts
 
 
@@ -130,7 +133,7 @@ def legend_handles(bodies, env: Environment) -> list:
     from matplotlib.patches import Patch
 
     kinds = [k for k in COLOURS if any(b.kind == k for b in bodies)]
-    out = [Line2D([], [], color="tab:orange", label="trajectory"),
+    out = [Line2D([], [], color=TRAJECTORY, label="trajectory"),
            Line2D([], [], color="0.5", lw=0.6, label="along the trajectory")]
     out += [Patch(color=COLOURS[k], label=k) for k in kinds]
     out.append(Patch(color=CLOSEST, label="tightest pair"))

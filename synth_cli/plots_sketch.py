@@ -29,33 +29,19 @@ class View:
     whole_cell: bool = False
 
 
-@dataclass(frozen=True)
-class _Body:
-    name: str
-    kind: str
-    shape: str
-    radius_m: float
-
-
 def placed(reader: ResultsReader, result, samples):
-    """(bodies, a, b, joints): the stored design's bodies, their world endpoints a, b
-    (S, nb, 3) and the frame origins with the tool point (S, n + 2, 3) at the samples."""
-    import json
-
-    from .bodies import RobotBodies, frames_at
-    from .results.robot import chain_of
+    """(design, a, b, joints): the stored design's bodies (`bodies.design_bodies`: checked
+    capsules with the stored radii, the motor and transmission housings), their world
+    endpoints a, b (S, nb, 3) and the frame origins with the tool point (S, n + 2, 3)."""
+    from .bodies import design_bodies, frames_at
     from .symbolic import build_model
 
-    chain, rho = chain_of(result)
-    com = json.loads(reader.task_text).get("payload", {}).get("com_m", (0.0, 0.0, 0.0))
-    robot = RobotBodies(chain, reader.environment[1], com)
-    stored = {b["name"]: float(b["radius_m"]) for b in result.bodies}
-    bodies = [_Body(b.name, b.kind.value, "capsule", stored.get(b.name, b.radius_m))
-              for b in robot.bodies]
-    frames, t_ee = frames_at(build_model(chain), result.q[list(samples)], rho)
-    a, b = robot.endpoints(frames, t_ee)
+    design = design_bodies(result, reader)
+    q = result.q[list(samples)]
+    a, b = design.world(q)
+    frames, t_ee = frames_at(build_model(design.robot.chain), q, design.rho)
     joints = np.concatenate([frames[:, :, :3, 3], t_ee[:, None, :3, 3]], axis=1)
-    return bodies, a, b, joints
+    return design, a, b, joints
 
 
 def views(reader: ResultsReader, result) -> tuple[View, View]:
@@ -95,7 +81,7 @@ def _panel(ax, view, k, env, bodies, a, b, joints, traj, near, azim, planar) -> 
         shown.append(draw.space_edges(env.space).reshape(-1, 3))
     xy = draw.equal_axes(ax, np.vstack(shown))
     draw.draw_environment(ax, env, xy)
-    ax.plot(*traj.T, color="tab:orange", lw=1.5)
+    ax.plot(*traj.T, color=draw.TRAJECTORY, lw=1.5)
     for ghost in joints:
         ax.plot(*ghost.T, "-", color="0.5", lw=0.6, alpha=0.6)
     draw.draw_bodies(ax, bodies, a[k], b[k], view.highlight)
@@ -117,10 +103,10 @@ def sketch_figure(reader: ResultsReader, name: str, poses: int = 8):
 
     plt = _plt()
     r = reader.structure(name)
-    env = reader.environment[0]
     panels = views(reader, r)
     ghosts = list(np.linspace(0, len(r.q) - 1, poses).astype(int))
-    bodies, a, b, joints = placed(reader, r, [v.sample for v in panels] + ghosts)
+    design, a, b, joints = placed(reader, r, [v.sample for v in panels] + ghosts)
+    bodies, env = design.bodies, design.environment
     traj = reader.trajectory["position"]
     near = [traj, joints.reshape(-1, 3)] + [draw.obstacle_points(ob) for ob in env.obstacles]
     if env.floor_z_m is not None:

@@ -4,8 +4,8 @@ plots_sketch.py).
 References: the meshes lie on the bodies' surfaces (distances computed here, the obstacles'
 and installation space's signed distances of `bodies.shapes`); the drawn artists of a small
 scara_cell run are the projections of the bodies placed by Pinocchio's forward kinematics of
-the exported URDF, with the radii of the stored tubes and the task file's nominal ones, and
-the obstacles at the task file's poses (rotation written out here)."""
+the exported URDF, with the radii of the stored tubes and drive housings and the task file's
+nominal ones, and the obstacles at the task file's poses (rotation written out here)."""
 
 from __future__ import annotations
 
@@ -140,9 +140,11 @@ def _by_gid(ax):
 
 
 def _reference_bodies(reader, result, q, task):
-    """name -> (a, b, radius) from Pinocchio's FK of the exported URDF: link i from O_i to
-    O_{i+1} (the tool point for the last), radius of the stored tube of link i or the nominal
-    one; the payload sphere at its centre of mass."""
+    """name -> (mesh, a, b, radius) from Pinocchio's FK of the exported URDF: link i a capsule
+    from O_i to O_{i+1} (the tool point for the last), radius of the stored tube of link i or
+    the task file's nominal one; the payload sphere at its centre of mass; the motor and the
+    transmission of joint j cylinders of the stored sizes on link j-1, centred where O_j is
+    at q_j = 0, along z_j (Pinocchio's joint placement of j in its parent's frame)."""
     from synth_cli.export.urdf import joint_limits_of, to_urdf
     model = pin.buildModelFromXML(to_urdf(result, joint_limits_of(result,
                                                                   json.loads(reader.task_text))))
@@ -160,9 +162,16 @@ def _reference_bodies(reader, result, q, task):
             continue
         r = tubes[i - 1] / 2 if 1 <= i <= n and np.isfinite(tubes[i - 1]) \
             else task["bodies"]["link_radius_m"]
-        out[f"link{i}"] = (a, b, r)
+        out[f"link{i}"] = (draw.capsule_mesh, a, b, r)
     com = ee.act(np.array(task["payload"]["com_m"], float))
-    out["payload"] = (com, com, task["bodies"]["payload_radius_m"])
+    out["payload"] = (draw.capsule_mesh, com, com, task["bodies"]["payload_radius_m"])
+    for j in range(1, n + 1):
+        rest = data.oMi[model.parents[j]] * model.jointPlacements[j]
+        for part in ("motor", "transmission"):
+            half = rest.rotation[:, 2] * result.drives[f"{part}_length_m"][j - 1] / 2
+            out[f"drive{j}_{part}"] = (draw.cylinder_mesh, rest.translation - half,
+                                       rest.translation + half,
+                                       result.drives[f"{part}_diameter_m"][j - 1] / 2)
     return out
 
 
@@ -184,8 +193,8 @@ def test_sketch_draws_the_bodies_and_the_cell_where_pinocchio_puts_them(cell):
         assert spans == pytest.approx([spans[0]] * 3)
         want = _reference_bodies(reader, result, result.q[view.sample], task)
         assert {g for g in arts if g.startswith("body ")} == {f"body {n}" for n in want}
-        for name, (a, b, r) in want.items():
-            _assert_drawn(ax, arts[f"body {name}"], _points(draw.capsule_mesh(a, b, r)), name)
+        for name, (mesh, a, b, r) in want.items():
+            _assert_drawn(ax, arts[f"body {name}"], _points(mesh(a, b, r)), name)
             r_, g_, b_ = arts[f"body {name}"].get_facecolor()[:, :3].mean(axis=0)
             assert (r_ > 2 * g_ and r_ > 2 * b_) == (name in view.highlight), name  # red
         crate = env["obstacles"][0]

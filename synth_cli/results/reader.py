@@ -42,12 +42,6 @@ class ResultsReader:
     def names(self) -> list[str]:
         return [n for n, _, _ in self.ranking]
 
-    @property
-    def environment(self):
-        """(Environment, BodySettings) of the run (`results.environment`)."""
-        from .environment import read_environment
-        return read_environment(self.attrs.get(L.ENVIRONMENT))
-
     def global_front(self) -> GlobalFront | None:
         """The non-dominated designs across structures (None for a single-objective run)."""
         with h5py.File(self.path, "r") as f:

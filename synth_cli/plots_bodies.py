@@ -146,21 +146,24 @@ def legend_handles(bodies, env: Environment) -> list:
     return out
 
 
-def draw_environment(ax, env: Environment, xy_extent) -> list:
-    """Obstacles, the floor (a square over xy_extent = (x0, x1, y0, y1)) and the installation
-    space, clipped to the axes; nothing for an empty environment."""
+def draw_environment(ax, env: Environment, xy_extent, highlight=()) -> list:
+    """Obstacles (those named `obstacle <name>` in `highlight` in red), the floor (a square
+    over xy_extent = (x0, x1, y0, y1)) and the installation space, clipped to the axes;
+    nothing for an empty environment."""
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
     arts = []
     for ob in env.obstacles:
+        gid = f"obstacle {ob.name}"
+        colour = CLOSEST if gid in highlight else OBSTACLE
         m = obstacle_mesh(ob)
         if isinstance(m, list):
-            art = ax.add_collection3d(Poly3DCollection(m, facecolor=OBSTACLE, alpha=0.45,
+            art = ax.add_collection3d(Poly3DCollection(m, facecolor=colour, alpha=0.45,
                                                        edgecolor="saddlebrown", lw=0.6,
                                                        axlim_clip=True))
-            art.set_gid(f"obstacle {ob.name}")
+            art.set_gid(gid)
         else:
-            art = _surface(ax, m, f"obstacle {ob.name}", OBSTACLE, 0.45, clip=True)
+            art = _surface(ax, m, gid, colour, 0.45, clip=True)
         arts.append(art)
     if env.floor_z_m is not None:
         x0, x1, y0, y1 = xy_extent

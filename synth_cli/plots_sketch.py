@@ -1,10 +1,15 @@
 """`<name>_sketch.png`: the robot with its bodies to scale in its environment.
 
-Two 3-D panels with one scale on all axes (orthographic; a 2T1R task seen from above, its
-motion plane): the robot at the first sample of the trajectory and at the sample of its
-tightest stored clearance (the two bodies of that pair in red), each with the trajectory,
-thin stick figures at a few samples along it, the obstacles, the floor and the installation
-space of the run. Results without a stored clearance show the first and the middle sample.
+The bodies are the stored design's (`bodies.design_bodies`): link capsules with the selected
+tube radii, tool capsule, payload sphere, motor and transmission housings as cylinders on the
+joint axes. Two 3-D panels with one scale on all axes (orthographic, seen across the largest
+horizontal spread; a 2T1R task from above its motion plane), each with the trajectory, thin
+stick figures at a few samples along it, the obstacles, the floor and the installation space:
+- a close-up (robot, trajectory, obstacles) at the sample of the tightest stored clearance;
+- the whole work cell (with the installation space) at the sample of the tightest clearance
+  to the environment (the start when nothing of the environment is checked).
+The pair of each panel is drawn in red. Results without stored clearances show the start and
+the middle of the trajectory.
 """
 
 from __future__ import annotations
@@ -66,7 +71,7 @@ def views(reader: ResultsReader, result) -> tuple[View, View]:
     if not outer:
         return close, View(0, f"t = {t[0]:.2f} s (start)", whole_cell=True)
     e = min(outer, key=lambda i: low[i])
-    return close, at(e, "tightest clearance to the environment", (pairs[e][0],), True)
+    return close, at(e, "tightest clearance to the environment", tuple(pairs[e]), True)
 
 
 def _mesh_points(bodies, a, b) -> np.ndarray:
@@ -80,7 +85,7 @@ def _panel(ax, view, k, env, bodies, a, b, joints, traj, near, azim, planar) -> 
     if view.whole_cell and env.space is not None:
         shown.append(draw.space_edges(env.space).reshape(-1, 3))
     xy = draw.equal_axes(ax, np.vstack(shown))
-    draw.draw_environment(ax, env, xy)
+    draw.draw_environment(ax, env, xy, view.highlight)
     ax.plot(*traj.T, color=draw.TRAJECTORY, lw=1.5)
     for ghost in joints:
         ax.plot(*ghost.T, "-", color="0.5", lw=0.6, alpha=0.6)

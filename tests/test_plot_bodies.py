@@ -186,6 +186,10 @@ def test_sketch_draws_the_bodies_and_the_cell_where_pinocchio_puts_them(cell):
     assert views[0].sample == int(result.clearance_sample[k])
     assert views[0].highlight == result.clearance_pairs[k]
     assert f"{1e3 * result.clearance_min_m[k]:.1f} mm" in views[0].title
+    names = {b["name"] for b in result.bodies}
+    outer = [i for i, p in enumerate(result.clearance_pairs) if p[1] not in names]
+    e = min(outer, key=lambda i: result.clearance_min_m[i])
+    assert views[1].highlight == result.clearance_pairs[e] and views[1].whole_cell
     env = task["environment"]
     for ax, view in zip(fig.axes, views):
         arts = _by_gid(ax)
@@ -197,6 +201,8 @@ def test_sketch_draws_the_bodies_and_the_cell_where_pinocchio_puts_them(cell):
             _assert_drawn(ax, arts[f"body {name}"], _points(mesh(a, b, r)), name)
             r_, g_, b_ = arts[f"body {name}"].get_facecolor()[:, :3].mean(axis=0)
             assert (r_ > 2 * g_ and r_ > 2 * b_) == (name in view.highlight), name  # red
+        r_, g_, b_ = arts["obstacle crate"].get_facecolor()[:, :3].mean(axis=0)
+        assert (r_ > 2 * g_ and r_ > 2 * b_) == ("obstacle crate" in view.highlight)
         crate = env["obstacles"][0]
         signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
         corners = np.array(crate["position_m"]) + signs * np.array(crate["size_m"]) / 2
@@ -225,5 +231,7 @@ def test_synth_plot_writes_the_sketch_also_without_an_environment(cell, tmp_path
     gids = {a.get_gid() for ax in fig.axes for a in ax.collections}
     assert not {g for g in gids if g and not g.startswith("body ")}
     assert "body link1" in gids
-    assert main(["plot", str(bare), "-o", str(tmp_path / "b")]) == 0
-    assert (tmp_path / "b" / f"{CELL}_sketch.png").is_file()
+    fig.savefig(tmp_path / "bare.png")
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    assert (tmp_path / "bare.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

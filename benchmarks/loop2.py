@@ -33,6 +33,7 @@ rounds 2-3 about 5-20 % of round 1's (e.g. X6RRRRRR 61 vs 242, S3PRP2 10 vs 601)
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import statistics
 import time
@@ -40,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from synth_cli.bodies import Environment
 from synth_cli.dof import TaskDoF
 from synth_cli.kinematics import NominalLinks, examples, synthesize
 from synth_cli.task import build_trajectory, load_task
@@ -94,39 +96,89 @@ def later_rounds(structure, task, traj, result, rounds: int) -> dict:
             "warm_fallbacks": fallbacks}
 
 
-def run_task(path: Path, limit: int | None, names: list[str] | None, rounds: int = 1):
+def without_bodies(task):
+    """The task with self-collision off and no environment (loop 2 as before bodies)."""
+    return dataclasses.replace(task, environment=Environment(),
+                               bodies=dataclasses.replace(task.bodies, self_collision=False))
+
+
+def run_task(path: Path, limit: int | None, names: list[str] | None, rounds: int = 1,
+             bodies: str = "on"):
     task = load_task(path)
+    if bodies == "both":
+        on, off = run_both(task, limit, names)
+        return {"on": on[0], "off": off[0]}, {"on": on[1], "off": off[1]}
+    if bodies == "off":
+        task = without_bodies(task)
+    return run_one(task, limit, names, rounds)
+
+
+def run_both(task, limit, names):
+    """Every structure with the task's bodies and environment and without them, interleaved
+    (on, off, on, off, ...) in one process, so both see the same machine; prints the
+    ratio of the medians."""
+    runs = {"on": [], "off": []}
+    free = without_bodies(task)
+    traj = build_trajectory(task)
+    for i, structure in enumerate(structures_for(task.dof, limit)):
+        if names and structure.name not in names:
+            continue
+        for label, t in (("on", task), ("off", free)):
+            print(f" [{label}]", end="")
+            runs[label].append(_one(structure, t, traj, i, 1))
+    out = {}
+    for label, rows in runs.items():
+        out[label] = (_summary(task if label == "on" else free, rows, 1), rows)
+    s_on, s_off = out["on"][0], out["off"][0]
+    print(f"{task.name}: on/off median time {s_on['median_s'] / s_off['median_s']:.2f}, "
+          f"median CPU {s_on['cpu_median_s'] / s_off['cpu_median_s']:.2f}, total CPU "
+          f"{s_on['cpu_total_s'] / s_off['cpu_total_s']:.2f}; feasible {s_on['feasible']} "
+          f"on, {s_off['feasible']} off", flush=True)
+    return out["on"], out["off"]
+
+
+def run_one(task, limit: int | None, names: list[str] | None, rounds: int = 1):
     traj = build_trajectory(task)
     rows = []
     for i, structure in enumerate(structures_for(task.dof, limit)):
         if names and structure.name not in names:
             continue
-        t0, c0 = time.perf_counter(), time.process_time()
-        result = synthesize(structure, task, np.random.default_rng([task.seed, i]),
-                            trajectory=traj)
-        elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
-        warm = later_rounds(structure, task, traj, result, rounds) if rounds > 1 else {}
-        best = result.candidates[0].objectives if result.candidates else None
-        rows.append({"structure": structure.name, "time_s": elapsed, "cpu_s": cpu,
-                     "build_s": result.build_time_s, "status": result.status.value,
-                     "converged": sum(s.status.converged for s in result.starts),
-                     "starts": len(result.starts), "candidates": len(result.candidates),
-                     "best_total": best.total if best else None,
-                     "best_effort_n2m2": best.effort_n2m2 if best else None,
-                     "best_size_m": best.size_m if best else None,
-                     "iterations": sum(s.iterations for s in result.starts),
-                     "reason": result.reason, **warm})
-        r = rows[-1]
-        later = (f" | warm {r['warm_s']:5.2f} s, {r['warm_iterations']} it vs "
-                 f"{r['iterations']}" + (f", {r['warm_fallbacks']} fallbacks"
-                                         if r["warm_fallbacks"] else "")
-                 if warm and result.feasible else "")
-        print(f"  {r['structure']:<14} {r['time_s']:6.2f} s, cpu {r['cpu_s']:6.2f} s "
-              f"(build {r['build_s']:4.2f})"
-              f"  {r['status']:<10} {r['converged']}/{r['starts']} converged, "
-              f"{r['candidates']} candidates"
-              + (f", best {r['best_total']:.4f}" if best else f": {r['reason']}") + later,
-              flush=True)
+        rows.append(_one(structure, task, traj, i, rounds))
+    return _summary(task, rows, rounds), rows
+
+
+def _one(structure, task, traj, i, rounds):
+    """Loop 2 of one structure (and its warm rounds); prints and returns its row."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    result = synthesize(structure, task, np.random.default_rng([task.seed, i]),
+                        trajectory=traj)
+    elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
+    warm = later_rounds(structure, task, traj, result, rounds) if rounds > 1 else {}
+    best = result.candidates[0].objectives if result.candidates else None
+    row = {"structure": structure.name, "time_s": elapsed, "cpu_s": cpu,
+           "build_s": result.build_time_s, "status": result.status.value,
+           "converged": sum(s.status.converged for s in result.starts),
+           "starts": len(result.starts), "candidates": len(result.candidates),
+           "best_total": best.total if best else None,
+           "best_effort_n2m2": best.effort_n2m2 if best else None,
+           "best_size_m": best.size_m if best else None,
+           "iterations": sum(s.iterations for s in result.starts),
+           "reason": result.reason, **warm}
+    r = row
+    later = (f" | warm {r['warm_s']:5.2f} s, {r['warm_iterations']} it vs "
+             f"{r['iterations']}" + (f", {r['warm_fallbacks']} fallbacks"
+                                     if r["warm_fallbacks"] else "")
+             if warm and result.feasible else "")
+    print(f"  {r['structure']:<14} {r['time_s']:6.2f} s, cpu {r['cpu_s']:6.2f} s "
+          f"(build {r['build_s']:4.2f})"
+          f"  {r['status']:<10} {r['converged']}/{r['starts']} converged, "
+          f"{r['candidates']} candidates"
+          + (f", best {r['best_total']:.4f}" if best else f": {r['reason']}") + later,
+          flush=True)
+    return row
+
+
+def _summary(task, rows, rounds):
     times = [r["time_s"] for r in rows]
     cpus = [r["cpu_s"] for r in rows]
     summary = {"task": task.name, "dof": task.dof.value, "structures": len(rows),
@@ -145,7 +197,7 @@ def run_task(path: Path, limit: int | None, names: list[str] | None, rounds: int
               f"; rounds 2-{rounds} (feasible ones) median {summary['warm_median_s']:.2f} s, "
               f"max {summary['warm_max_s']:.2f} s, total {summary['warm_total_s']:.1f} s"
               if warm_times else ""), flush=True)
-    return summary, rows
+    return summary
 
 
 def main():
@@ -156,12 +208,17 @@ def main():
     parser.add_argument("--structure", action="append", help="only these structure names")
     parser.add_argument("--rounds", type=int, default=1,
                         help="also run the pipeline's warm rounds 2..ROUNDS (default 1: none)")
+    parser.add_argument("--bodies", choices=("on", "off", "both"), default="on",
+                        help="on: the task as it is; off: self-collision off and no "
+                        "environment; both: each structure on and off, interleaved, and the "
+                        "on/off ratio of the median times")
     parser.add_argument("--json", type=Path, help="write the timings here")
     args = parser.parse_args()
     out = []
     for task in args.task or [str(ROOT / t) for t in TASKS]:
         print(f"== {task}", flush=True)
-        summary, rows = run_task(Path(task), args.limit, args.structure, args.rounds)
+        summary, rows = run_task(Path(task), args.limit, args.structure, args.rounds,
+                                 args.bodies)
         out.append({"summary": summary, "rows": rows})
     if args.json:
         args.json.write_text(json.dumps(out, indent=1))

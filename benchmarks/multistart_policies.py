@@ -50,24 +50,14 @@ def record_runs(task_path: Path, limit: int | None) -> list[dict]:
     task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, fallback_starts=2))
     traj = build_trajectory(task)
     cpu: list[float] = []
-    real = multistart.cached_problem
+    real = multistart.solve_start
 
-    def timed_problem(*args):
-        problem, kin, build_s = real(*args)
-        solver = problem.nlp[0]
-
-        class Timed:
-            def __call__(self, **kw):
-                t0 = time.process_time()
-                out = solver(**kw)
-                cpu.append(time.process_time() - t0)
-                return out
-
-            def stats(self):
-                return solver.stats()
-        problem.__dict__["nlp"] = (Timed(), *problem.nlp[1:])
-        return problem, kin, build_s
-    multistart.cached_problem = timed_problem
+    def timed_start(*args, **kw):  # one start's IPOPT steps (kinematics/activeset.py)
+        t0 = time.process_time()
+        out = real(*args, **kw)
+        cpu.append(time.process_time() - t0)
+        return out
+    multistart.solve_start = timed_start
     rows = []
     for i, structure in enumerate(structures_for(task.dof, limit)):
         cpu.clear()
@@ -83,7 +73,7 @@ def record_runs(task_path: Path, limit: int | None) -> list[dict]:
         print(f"  {structure.name:<14} {total:6.2f} s cpu  feasible={res.feasible} "
               f"{''.join('+' if s['converged'] else '-' for s in starts)}"
               + ("" if not starts or starts[0]["screened"] else " (fallback)"), flush=True)
-    multistart.cached_problem = real
+    multistart.solve_start = real
     return rows
 
 

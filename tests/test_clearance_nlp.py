@@ -14,7 +14,8 @@ import pytest
 from synth_cli.bodies import (BodySettings, Environment, InstallationSpace, Obstacle,
                               RobotBodies, ShapeKind, SpaceKind, frames_at)
 from synth_cli.bodies import distance
-from synth_cli.kinematics.clearance import (COVER_POINTS, NLP_MARGIN_M, keypoint_clearance,
+from synth_cli.kinematics.clearance import (COVER_POINTS, NLP_MARGIN_M, SEGMENT_REG_M2,
+                                            clearance_rows, keypoint_clearance,
                                             segment_segment_sq)
 from synth_cli.symbolic import build_model
 from tests.chains import random_chain
@@ -22,24 +23,33 @@ from tests.chains import random_chain
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 
 
-def test_segment_segment_sq_equals_exact_and_finite_differences():
+def test_segment_segment_sq_bounds_the_exact_distance_and_finite_differences():
+    """The regularized closest points are points of the segments: d <= value <= sqrt(d^2 +
+    2 REG) (also for parallel, short and point-like segments); gradient = central FD."""
     rng = np.random.default_rng(5)
     x = ca.SX.sym("x", 12)
     d2 = segment_segment_sq(x[:3], x[3:6], x[6:9], x[9:])
     f = ca.Function("f", [x], [d2, ca.gradient(d2, x)])
-    for k in range(300):
+    worst = 0.0
+    for k in range(600):
         p = rng.uniform(-1, 1, 12)
         if k % 10 == 0:  # parallel
             p[9:] = p[6:9] + 0.7 * (p[3:6] - p[:3])
+        if k % 10 == 1:  # a short segment (a link the size objective shrank)
+            p[9:] = p[6:9] + rng.uniform(-1e-3, 1e-3, 3)
+        if k % 10 == 2:  # a point
+            p[3:6] = p[:3]
         value, grad = (np.asarray(v).ravel() for v in f(p))
         exact = distance.segment_segment(p[:3], p[3:6], p[6:9], p[9:])
-        assert math.sqrt(value[0]) == pytest.approx(exact, abs=1e-7)
-        if k % 10 == 0 or exact < 1e-3:
+        assert exact - 1e-12 <= math.sqrt(value[0]) <= math.sqrt(exact**2 + 2 * SEGMENT_REG_M2)
+        worst = max(worst, math.sqrt(value[0]) - exact)
+        if k % 10 in (0, 1, 2) or exact < 1e-3:
             continue  # kinks: parallel segments, contact
         h = 1e-6
         fd = np.array([(float(f(p + h * e)[0]) - float(f(p - h * e)[0])) / (2 * h)
                        for e in np.eye(12)])
         np.testing.assert_allclose(grad, fd, atol=1e-6)
+    assert worst < 1e-4  # in practice far below the bound
 
 
 def _environment():
@@ -79,14 +89,16 @@ def test_keypoint_clearance_against_exact_distances(seed):
         for i, j in bodies.self_pairs:
             exact = distance.segment_segment(a[i], b[i], a[j], b[j])
             c = r[i] + r[j] + s
-            assert math.sqrt(gv[k] + 1) * c == pytest.approx(exact, abs=1e-7)
+            value = math.sqrt(gv[k] + 1) * c
+            assert exact - 1e-9 <= value <= math.sqrt(exact**2 + 2 * SEGMENT_REG_M2) + 1e-9
             k += 1
         for ob in env.obstacles:
             for i in range(nb):
                 if ob.kind is ShapeKind.SPHERE:
                     c = r[i] + ob.size_m[0] + s
                     exact = distance.point_segment(ob.centre, a[i], b[i])
-                    assert math.sqrt(gv[k] + 1) * c == pytest.approx(exact, abs=1e-7)
+                    value = math.sqrt(gv[k] + 1) * c
+                    assert exact - 1e-9 <= value <= math.sqrt(exact**2 + SEGMENT_REG_M2) + 1e-9
                     k += 1
                     continue
                 scale = r[i] + s + 1e-3
@@ -114,6 +126,50 @@ def test_keypoint_clearance_against_exact_distances(seed):
         rows = np.abs(jv - fd).max(axis=1) > 1e-5 * (1 + np.abs(fd).max(axis=1))
         # kinks (clamping case changes, box edges) are rare at random points
         assert rows.sum() <= max(1, gv.size // 50), np.nonzero(rows)
+
+
+@pytest.mark.parametrize("seed", range(2))
+def test_activation_thresholds_mark_the_rows_within_the_band(seed):
+    """clearance_rows' thresholds: g < threshold exactly when the row's exact distance is
+    within the band of what the row requires (self pairs, spheres, the floor, the space's
+    wall and heights; the ball-cover rows' measure is linear in its own distance)."""
+    rng = np.random.default_rng(10 + seed)
+    chain, rho = random_chain(rng, n=4)
+    bodies = RobotBodies(chain, BodySettings(link_radius_m=0.03), (0.0, 0.0, 0.0))
+    env, band = _environment(), 0.3
+    model = build_model(chain)
+    q_sym, rho_sym = ca.SX.sym("q", chain.n), ca.SX.sym("rho", chain.n_rho)
+    g, thr = clearance_rows(bodies, env, *model.fk(q_sym, rho_sym), band)
+    f = ca.Function("g", [q_sym, rho_sym], [g])
+    r, s = bodies.radii, env.safety_distance_m + NLP_MARGIN_M
+    seen = set()
+    for _ in range(30):
+        q = rng.uniform(-math.pi, math.pi, chain.n)
+        gv = np.asarray(f(q, rho)).ravel()
+        a, b = (e[0] for e in bodies.endpoints(*frames_at(model, q[None], rho)))
+        rows, k = [], 0  # (row, exact distance minus what the row requires)
+        for i, j in bodies.self_pairs:
+            rows.append((k, distance.segment_segment(a[i], b[i], a[j], b[j]) - r[i] - r[j] - s))
+            k += 1
+        for ob in env.obstacles:
+            for i in range(len(bodies.bodies)):
+                if ob.kind is ShapeKind.SPHERE:
+                    rows.append((k, distance.point_segment(ob.centre, a[i], b[i]) - r[i]
+                                 - ob.size_m[0] - s))
+                    k += 1
+                else:
+                    k += COVER_POINTS
+        for i in bodies.moving:
+            for p in (a[i], b[i]):
+                rows += [(k, p[2] + 1.5 - r[i] - s), (k + 1, 3.0 - r[i] - s - math.hypot(*p[:2])),
+                         (k + 2, p[2] + 2.0 - r[i] - s), (k + 3, 2.5 - r[i] - s - p[2])]
+                k += 4
+        assert k == thr.size == gv.size
+        for row, margin in rows:
+            if abs(margin - band) > 1e-4:  # the regularization moves values by < 1e-4
+                assert (gv[row] < thr[row]) == (margin < band), (row, margin)
+                seen.add(bool(margin < band))
+    assert seen == {True, False}
 
 
 def test_nlp_derivatives_with_an_environment():

@@ -4,7 +4,8 @@
 Every constraint is g >= 0 and smooth almost everywhere (IPOPT needs gradients that do not
 vanish or jump much near the feasible boundary):
 - self-collision pairs: the clamped closed-form segment-segment distance (Ericson 5.1.9 with
-  fmin/fmax and if_else; eps in the denominators guards degenerate and parallel segments),
+  fmin/fmax and if_else; a small Tikhonov term SEGMENT_REG_M2 in the denominators keeps
+  short and parallel segments well-conditioned),
   squared and divided by c^2: |d|^2 / c^2 - 1 with c = r1 + r2 + safety. Squared because
   sqrt is not differentiable at 0; kinks only where the clamping case changes (measure zero).
 - sphere obstacles: the clamped point-segment distance, squared, the same way.
@@ -30,7 +31,21 @@ COVER_POINTS = 5
 # clearance between keypoints (checked exactly on every sample afterwards) rarely falls
 # below the safety distance (without it, 1 of 3 example optima dipped 0.2-10 mm below).
 NLP_MARGIN_M = 0.01
+# A clearance row enters the NLP of a start once its distance comes within this much of its
+# bound (kinematics/activeset.py). Measured on scara_cell S4RRPR1: 30 mm put 36 of its 63
+# rows per keypoint into the NLP (0.5-2.2 s per start), 5 mm 2 rows (0.3-0.9 s), the same
+# optimum.
+ACTIVATION_BAND_M = 0.005
 _EPS = 1e-9
+# Tikhonov term of the closest-point problems: min |w(s, t)|^2 + REG (s^2 + t^2) over the
+# unit box (what Ericson's formulas compute with REG added to |d1|^2 and |d2|^2). With 1e-9
+# (a guard only) a link that the size objective shrinks to zero length (|d|^2 ~ 1e-8) or two
+# parallel links (SCARA: all vertical) made the Hessian ~1/|d|^2 and IPOPT ran into its
+# iteration cap; with 1e-5 the closest points stay well-conditioned. The value is the
+# distance between two points of the segments, so it never underestimates the distance and
+# overestimates it by little: |w|^2 <= d^2 + 2 REG (at d = 60 mm: 0.17 mm; the NLP margin
+# is 10 mm, and the full-trajectory check is exact).
+SEGMENT_REG_M2 = 1e-5
 
 
 def _clamp(x):
@@ -40,7 +55,7 @@ def _clamp(x):
 def segment_segment_sq(a1, b1, a2, b2):
     """Squared distance between segments (SX), Ericson's clamped closest points."""
     d1, d2, r = b1 - a1, b2 - a2, a1 - a2
-    a, e = ca.dot(d1, d1) + _EPS, ca.dot(d2, d2) + _EPS
+    a, e = ca.dot(d1, d1) + SEGMENT_REG_M2, ca.dot(d2, d2) + SEGMENT_REG_M2
     b, c, f = ca.dot(d1, d2), ca.dot(d1, r), ca.dot(d2, r)
     denom = a * e - b * b  # > 0 (Cauchy-Schwarz plus eps)
     s = _clamp((b * f - c * e) / denom)
@@ -53,7 +68,7 @@ def segment_segment_sq(a1, b1, a2, b2):
 
 def point_segment_sq(p, a, b):
     ab = b - a
-    t = _clamp(ca.dot(p - a, ab) / (ca.dot(ab, ab) + _EPS))
+    t = _clamp(ca.dot(p - a, ab) / (ca.dot(ab, ab) + SEGMENT_REG_M2))
     w = a + t * ab - p
     return ca.dot(w, w)
 
@@ -74,6 +89,14 @@ def _sdf(ob, p):
 def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> ca.SX:
     """All clearance constraints (g >= 0) of one configuration; frames: SX 4 x 4(n+1) (the
     `ChainModel.fk` output), t_ee: SX 4 x 4."""
+    return clearance_rows(bodies, env, frames, t_ee, 0.0)[0]
+
+
+def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee,
+                   band_m: float) -> tuple[ca.SX, np.ndarray]:
+    """(g, thresholds): `keypoint_clearance`'s rows and, per row, the value g takes where the
+    row's distance exceeds what the row requires by band_m (every row is increasing in its
+    distance, so g < threshold exactly when that distance is within band_m of its bound)."""
     allf = [frames[:, 4 * k:4 * k + 4] for k in range(frames.shape[1] // 4)] + [t_ee]
 
     def point(fi, pt, rest):
@@ -85,16 +108,18 @@ def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> c
             for b in bodies.bodies]
     r = bodies.radii
     safety = env.safety_distance_m + NLP_MARGIN_M
-    g = []
+    g, thr = [], []
     for i, k in bodies.self_pairs:
         c = r[i] + r[k] + safety
         if c > 0:
             g.append(segment_segment_sq(*ends[i], *ends[k]) / c**2 - 1)
+            thr.append((c + band_m) ** 2 / c**2 - 1)
     for ob in env.obstacles:
         for i, (a, b) in enumerate(ends):
             if ob.kind is ShapeKind.SPHERE:
                 c = r[i] + ob.size_m[0] + safety
                 g.append(point_segment_sq(ob.centre, a, b) / c**2 - 1)
+                thr.append((c + band_m) ** 2 / c**2 - 1)
                 continue
             half = ca.sumsqr(b - a) / (2 * (COVER_POINTS - 1)) ** 2
             rad = ca.sqrt(r[i] ** 2 + half)
@@ -102,11 +127,13 @@ def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> c
             for j in range(COVER_POINTS):
                 p = a + (j / (COVER_POINTS - 1)) * (b - a)
                 g.append((_sdf(ob, p) - rad - safety) / scale)
+                thr.append(band_m / scale)
     for i in bodies.moving:
         a, b = ends[i]
         for p in (a, b):
             if env.floor_z_m is not None:
                 g.append(p[2] - env.floor_z_m - r[i] - safety)
+                thr.append(band_m)
             sp = env.space
             if sp is None:
                 continue
@@ -116,10 +143,16 @@ def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> c
                 local = rot.T @ (p - ca.DM(sp.position_m))
                 half = ca.DM(np.asarray(sp.size_m) / 2 - r[i] - safety)
                 g += [half - local, half + local]
+                thr += [band_m] * 6
             else:
                 lo, hi = sp.z_range_m
                 inner = sp.radius_m - r[i] - safety
                 dxy = p[:2] - ca.DM(sp.position_m[:2])
                 g += [1 - ca.sumsqr(dxy) / inner**2, p[2] - lo - r[i] - safety,
                       hi - r[i] - safety - p[2]]
-    return ca.vertcat(*g) if g else ca.SX(0, 1)
+                # wall distance inner - |dxy| >= band  <=>  g >= 1 - (inner - band)^2 / inner^2
+                wall = 1.0 if band_m >= inner else 1 - (inner - band_m) ** 2 / inner**2
+                thr += [wall, band_m, band_m]
+    if not g:
+        return ca.SX(0, 1), np.zeros(0)
+    return ca.vertcat(*g), np.array(thr, dtype=float)

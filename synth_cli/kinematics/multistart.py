@@ -13,6 +13,7 @@ import numpy as np
 from ..structures import Structure
 from ..task.schema import Task
 from ..task.trajectory import Trajectory, build_trajectory
+from .activeset import solve_start
 from .ik import BatchKinematics, check_trajectory, trajectory_ik
 from .nlp import Loop2Problem
 from .nominal import NominalLinks
@@ -40,7 +41,7 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
     t0 = time.perf_counter()
     traj = trajectory if trajectory is not None else build_trajectory(task)
     problem, kin, build_s = cached_problem(structure, task, traj)
-    solver, terms, lbg, ubg = problem.nlp
+    terms = problem.nlp_free[1]  # the same terms as the full NLP's
     lbx, ubx = problem.x_bounds()
     link_p = links.vector(problem.n)
 
@@ -48,25 +49,21 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         return KinematicResult(structure.name, status, reason, tuple(candidates),
                                tuple(records), build_s, time.perf_counter() - t0)
 
-    def solve(starts, solver=solver, stop=0) -> list[tuple[StartRecord, np.ndarray]]:
+    def solve(starts, warm=False, stop=0) -> list[tuple[StartRecord, np.ndarray]]:
         runs = []
         for st in starts:
             if stop and len(runs) == stop and not any(r.status.converged for r, _ in runs) \
                     and len({r.status for r, _ in runs}) == 1:
                 break  # the first `stop` starts all failed alike
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
-            t_solve = time.perf_counter()
-            sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg,
-                         p=problem.parameters(links, st.sign))
-            t_solve = time.perf_counter() - t_solve
-            stats = solver.stats()
-            record = StartRecord(SolverStatus.from_ipopt(stats["return_status"]),
-                                 int(stats["iter_count"]), t_solve,
-                                 float(sol["f"]), st.sign, st.screened)
-            runs.append((record, np.asarray(sol["x"]).ravel()))
+            run = solve_start(problem, x0, lbx, ubx, problem.parameters(links, st.sign),
+                              warm=warm)
+            record = StartRecord(SolverStatus.from_ipopt(run.status), run.iterations,
+                                 run.seconds, run.objective, st.sign, st.screened)
+            runs.append((record, run.x))
         return runs
 
-    runs = solve(warm_starts(problem, warm_start), problem.warm_solver) if warm_start else []
+    runs = solve(warm_starts(problem, warm_start), warm=True) if warm_start else []
     starts, drawn = [], 0
     if not any(r.status.converged for r, _ in runs):
         if warm_start:

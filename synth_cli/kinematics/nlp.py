@@ -33,7 +33,7 @@ from ..structures import Structure
 from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
-from .clearance import keypoint_clearance
+from .clearance import ACTIVATION_BAND_M, clearance_rows
 from .kernels import kernels
 from .nominal import NominalLinks, nominal_delta
 from .plane import ToolPlane, tool_plane
@@ -42,6 +42,7 @@ from .toolframe import UP, heading_axis, tool_placement
 CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction of the limit
 JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the limits
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
+MAX_ROW_SETS = 8  # NLPs with a subset of the clearance rows kept per problem (`nlp_rows`)
 LENGTH_KEYS = ("a", "b", "d")
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
 # IPOPT from a screened start: a smaller initial barrier parameter than IPOPT's 0.1 (the starts
@@ -310,20 +311,41 @@ class Loop2Problem:
     # the keypoints; its rows follow all other constraints of g, its Jacobian and Hessian parts
     # are scattered like the keypoint functions' above.
     @cached_property
-    def _clearance_local(self) -> dict[str, ca.Function] | None:
-        """g_c (>= 0), its Jacobian in z and the triangle of lam . g_c's Hessian, or None
-        when nothing is checked."""
+    def _clearance_sx(self):
+        """(rc, block, g_c, thresholds): every clearance row of a keypoint (SX)."""
         n, nr = self.n, self.chain.n_rho
         rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
         frames, t_ee = self.model.fk(blk[:n], rc[:nr])
-        g = keypoint_clearance(self.bodies, self.environment, frames, t_ee)
-        if g.numel() == 0:
-            return None
-        z, lam = ca.vertcat(rc, blk), ca.SX.sym("lam", g.numel())
-        return {"g": ca.Function("kp_clear_g", [rc, blk], [g]),
-                "jac": ca.Function("kp_clear_jac", [rc, blk], [g, ca.jacobian(g, z)]),
-                "hess": ca.Function("kp_clear_hess", [rc, blk, lam],
-                                    [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])}
+        g, thr = clearance_rows(self.bodies, self.environment, frames, t_ee,
+                                ACTIVATION_BAND_M)
+        return rc, blk, g, thr
+
+    @cached_property
+    def _clearance_fns(self) -> dict:
+        return {}
+
+    def _clearance_functions(self, cols: tuple[int, ...] | None):
+        """g_c (>= 0) of the rows `cols` of a keypoint (None: all), its Jacobian in z and the
+        triangle of lam . g_c's Hessian; None when there are no such rows."""
+        if cols not in self._clearance_fns:
+            rc, blk, g, thr = self._clearance_sx
+            if cols is not None:
+                g, thr = g[list(cols)], thr[list(cols)]
+            if g.numel() == 0:
+                self._clearance_fns[cols] = None
+            else:
+                z, lam = ca.vertcat(rc, blk), ca.SX.sym("lam", g.numel())
+                self._clearance_fns[cols] = {
+                    "thresholds": thr, "g": ca.Function("kp_clear_g", [rc, blk], [g]),
+                    "jac": ca.Function("kp_clear_jac", [rc, blk], [g, ca.jacobian(g, z)]),
+                    "hess": ca.Function("kp_clear_hess", [rc, blk, lam],
+                                        [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])}
+        return self._clearance_fns[cols]
+
+    @property
+    def _clearance_local(self) -> dict[str, ca.Function] | None:
+        """`_clearance_functions` of every row."""
+        return self._clearance_functions(None)
 
     @property
     def checks_clearance(self) -> bool:
@@ -338,30 +360,47 @@ class Loop2Problem:
         a, b = self.bodies.endpoints(*frames_at(self.model, q, rho))
         return self.bodies.clearances(a, b, self.environment)
 
+    @cached_property
+    def clearance_thresholds(self) -> np.ndarray:
+        """(M nc,): per clearance row of g, its value at ACTIVATION_BAND_M more distance than
+        the row requires (kinematics/clearance.py `clearance_rows`)."""
+        loc = self._clearance_local
+        return np.zeros(0) if loc is None else np.tile(loc["thresholds"], self.m)
+
+    @cached_property
+    def clearance_values(self) -> ca.Function:
+        """x (nx) -> the clearance rows of g (M nc, keypoint-major like g), or None."""
+        loc = self._clearance_local
+        if loc is None:
+            return None
+        nrc = self.chain.n_rho + self.n
+        x = ca.MX.sym("x", self.nx)
+        g = loc["g"].map(self.m, [True, False], [False])(
+            x[:nrc], ca.reshape(x[nrc:], 4 * self.n, self.m))
+        return ca.Function("clearance_values", [x], [ca.vec(g)])
+
     @property
     def n_clearance(self) -> int:
         """Clearance constraints per keypoint."""
         loc = self._clearance_local
         return 0 if loc is None else loc["g"].numel_out(0)
 
-    def _clearance_block(self, rc, blocks, row0: int):
-        """(g_c (M nc), Jacobian values, rows, cols) of the mapped clearance block, its rows
-        starting at row0 of g; None without clearance constraints."""
-        loc, m = self._clearance_local, self.m
-        if loc is None:
-            return None
+    def _clearance_block(self, rc, blocks, row0: int, loc):
+        """(g_c (M nc), Jacobian values, rows, cols) of the mapped clearance block of `loc`
+        (`_clearance_functions`), its rows starting at row0 of g."""
+        m = self.m
         g_k, jac_k = loc["jac"].map(m, [True, False], [False, False])(rc, blocks)
         jr, jc = _triplet(loc["jac"].sparsity_out(1))
-        nc = self.n_clearance
+        nc = loc["g"].numel_out(0)
         rows = np.concatenate([row0 + k * nc + jr for k in range(m)])
         cols = np.concatenate([self._columns(k)[jc] for k in range(m)])
         return ca.vec(g_k), _nonzeros(jac_k), rows, cols
 
-    def _clearance_hessian(self, rc, blocks, lam_c):
+    def _clearance_hessian(self, rc, blocks, lam_c, loc):
         """(values, rows, cols) of the clearance block's Hessian triangle; lam_c (M nc)."""
-        loc, m = self._clearance_local, self.m
+        m = self.m
         hess_k = loc["hess"].map(m, [True, False, False], [False])(
-            rc, blocks, ca.reshape(lam_c, self.n_clearance, m))
+            rc, blocks, ca.reshape(lam_c, loc["g"].numel_out(0), m))
         hr, hc = _triplet(loc["hess"].sparsity_out(0))
         return (_nonzeros(hess_k), np.concatenate([self._columns(k)[hr] for k in range(m)]),
                 np.concatenate([self._columns(k)[hc] for k in range(m)]))
@@ -421,7 +460,37 @@ class Loop2Problem:
     @cached_property
     def nlp(self):
         """(solver, objective-terms function (x, links) -> effort, size, velocity, cond,
-        total; lbg, ubg) built once; solver p = `parameters(links, sign)`."""
+        total; lbg, ubg) built once; solver p = `parameters(links, sign)`. g ends with the
+        clearance rows (`clearance_rows`)."""
+        return self._build(None)
+
+    @cached_property
+    def nlp_free(self):
+        """`nlp` without the clearance rows (the same NLP when nothing is checked): the first
+        solve of every start (kinematics/activeset.py)."""
+        return self._build(()) if self.n_clearance else self.nlp
+
+    @cached_property
+    def _subsets(self) -> dict:
+        return {}
+
+    def nlp_rows(self, cols: tuple[int, ...], warm: bool = False):
+        """(solver, lbg, ubg) of the NLP with only the clearance rows `cols` of every keypoint
+        (indices into a keypoint's rows; built once per set and kept)."""
+        key = (tuple(int(c) for c in cols), warm)
+        if key not in self._subsets:
+            if len(self._subsets) >= 2 * MAX_ROW_SETS:
+                self._subsets.clear()
+            solver, _, lbg, ubg = self._build(key[0])
+            if warm:
+                spec, opts = self._specs[key[0]]
+                solver = ca.nlpsol(f"loop2_{self.structure.name}_rows_warm", "ipopt", spec,
+                                   dict(opts, **WARM_IPOPT))
+            self._subsets[key] = (solver, lbg, ubg)
+        return self._subsets[key]
+
+    def _build(self, which: tuple[int, ...] | None):
+        """The NLP with the clearance rows `which` of every keypoint (None: all, (): none)."""
         n, m, nr = self.n, self.m, self.chain.n_rho
         nrc, loc = nr + n, kernels(self.chain_key, self._local)
         neq = loc["g"].numel_out(0) - 2
@@ -438,7 +507,8 @@ class Loop2Problem:
             return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T, lin @ x)
         g = constraints(loc["g"].map(m, shared, [False])(*args))
         n_base = g.numel()
-        clear = self._clearance_block(rc, blocks, n_base)
+        loc_c = self._clearance_functions(which) if self.n_clearance else None
+        clear = None if loc_c is None else self._clearance_block(rc, blocks, n_base, loc_c)
         if clear is not None:
             g = ca.vertcat(g, clear[0])
         rho_sx = ca.SX.sym("rho", nr)
@@ -492,7 +562,7 @@ class Loop2Problem:
             cols = [self._columns(k)[hc] for k in range(m)] + [h0c]
             values = ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0))
             if clear is not None:
-                hv, hcr, hcc = self._clearance_hessian(rc, blocks, lam_g[n_base:])
+                hv, hcr, hcc = self._clearance_hessian(rc, blocks, lam_g[n_base:], loc_c)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
             hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), self.nx,
                             self.nx)
@@ -500,18 +570,20 @@ class Loop2Problem:
                                            ["x", "p", "lam_f", "lam_g"],
                                            ["triu_hess_gamma_x_x"])
         half = self.half_range
+        nc = 0 if loc_c is None else loc_c["g"].numel_out(0)
         plane = [] if self.plane is None else [self.plane.rhs / self.length_m]
         lbg = np.concatenate([np.zeros(m * neq),
                               np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),
                               np.full(m, self.mu_min), np.full(n * (m - 1), -BRANCH_STEP),
-                              np.tile(-half, m), plane, np.zeros(m * self.n_clearance)])
+                              np.tile(-half, m), plane, np.zeros(m * nc)])
         ubg = np.concatenate([np.zeros(m * neq), np.full(2 * m, np.inf),
                               np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m), plane,
-                              np.full(m * self.n_clearance, np.inf)])
-        assert lbg.size == g.numel() == m * (neq + 2 + self.n_clearance) + n_lin
+                              np.full(m * nc, np.inf)])
+        assert lbg.size == g.numel() == m * (neq + 2 + nc) + n_lin
         spec = {"x": x, "p": p, "f": f, "g": g}
-        solver = ca.nlpsol(f"loop2_{self.structure.name}", "ipopt", spec, opts)
-        self._spec = (spec, opts)
+        name = f"loop2_{self.structure.name}" + ("" if which is None else "_rows")
+        solver = ca.nlpsol(name, "ipopt", spec, opts)
+        self._specs[which] = (spec, opts)
         link_sym = ca.MX.sym("links", 2 * n)
         tau2, qd2, ci = loc["terms"].map(m, shared, [True, True, True])(
             rc, blocks, data, 1.0, link_sym, ca.DM(self.task_inputs))
@@ -521,14 +593,33 @@ class Loop2Problem:
         return solver, terms, lbg, ubg
 
     @cached_property
+    def _specs(self) -> dict:
+        return {}
+
+    @property
+    def _spec(self):
+        """(spec, opts) of `nlp`."""
+        self.nlp  # noqa: B018
+        return self._specs[None]
+
+    def _warm(self, cols) -> ca.Function:
+        (self.nlp if cols is None else self.nlp_free)  # noqa: B018
+        spec, opts = self._specs[cols if self.n_clearance else None]
+        suffix = "_warm" if cols is None or not self.n_clearance else "_free_warm"
+        return ca.nlpsol(f"loop2_{self.structure.name}{suffix}", "ipopt", spec,
+                         dict(opts, **WARM_IPOPT))
+
+    @cached_property
     def warm_solver(self) -> ca.Function:
         """The same NLP for starts at an earlier optimum: a small initial barrier parameter
         and bound push, so IPOPT does not first push the iterate into the interior. It shares
         the cold solver's derivative functions."""
-        self.nlp  # noqa: B018
-        spec, opts = self._spec
-        return ca.nlpsol(f"loop2_{self.structure.name}_warm", "ipopt", spec,
-                         dict(opts, **WARM_IPOPT))
+        return self._warm(None)
+
+    @cached_property
+    def warm_solver_free(self) -> ca.Function:
+        """`warm_solver` without the clearance rows."""
+        return self._warm(()) if self.n_clearance else self.warm_solver
 
     @property
     def chain_key(self) -> str:

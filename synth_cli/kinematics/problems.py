@@ -54,7 +54,8 @@ def cached_problem(structure: Structure, task: Task, traj: Trajectory
             return hit[0], hit[1], 0.0
     t0 = time.perf_counter()
     problem = Loop2Problem(structure, task, traj)
-    problem.nlp  # noqa: B018 - build the SX graph and the solver now
+    problem.nlp_free  # noqa: B018 - build the SX graph and the solver now (the NLP with
+    # every clearance row only when a start needs it: kinematics/activeset.py)
     kin = BatchKinematics(problem)
     build_s = time.perf_counter() - t0
     with _lock:

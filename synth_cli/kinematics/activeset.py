@@ -1,0 +1,93 @@
+"""One IPOPT run of loop 2 from one start, with the clearance rows as an active set.
+
+With every clearance row of every keypoint bounded from the first iteration, IPOPT needed
+2-3 times the iterations and ran into its iteration cap from most starts, also where no row
+was near its bound at the end (docs/performance.md: the SCARA example's S4RPPR1 from one
+start cycled for 150 iterations at clearances far from their bounds; with the rows' bounds
+removed it converged in 47-102 iterations, and with a smooth stand-in for the segment
+distance the iterations were as without rows). The clamped closed-form segment distance is
+C1, but its second derivatives jump where the closest points switch between the interior and
+the ends of the segments, and every row's barrier term feeds them into the Newton steps.
+
+So a start is solved in steps, each an IPOPT solve, and a result is accepted only when every
+clearance row of the full NLP holds at it:
+1. the NLP without clearance rows (`Loop2Problem.nlp_free`) from the start;
+2. every clearance row is evaluated at the result; when none is violated (by more than
+   IPOPT's constraint tolerance), the result satisfies the full NLP, and since the rows that
+   were left out hold there it is a KKT point of the full NLP as well: done;
+3. otherwise every row (pair, or body and obstacle part) that comes within
+   ACTIVATION_BAND_M of its bound at any keypoint joins the active set at every keypoint
+   (the set only grows), and the NLP with only the active rows (`Loop2Problem.nlp_rows`,
+   built once per set) is solved again from the start (collision-free at the keypoints:
+   screened); back to 2, at most ROUNDS times; then once more with every row (the full NLP,
+   `Loop2Problem.nlp`), whose IPOPT status is the start's.
+A step that does not converge ends the start with its status. From the start, not from the
+colliding result: from there IPOPT pushed each keypoint out on its nearest side, so the links
+passed through each other between keypoints (every such optimum failed the full-trajectory
+check), and the squared distance has no gradient where two axes meet. The full-trajectory
+check (`ik.check_trajectory`, exact distances) follows for every converged start as before.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .nlp import Loop2Problem
+
+ROUNDS = 3
+_CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+@dataclass(frozen=True)
+class Run:
+    status: str  # IPOPT's return status of the last step
+    iterations: int  # summed over the steps
+    seconds: float
+    objective: float
+    x: np.ndarray
+    steps: int  # IPOPT solves
+    active: int  # clearance rows of a keypoint bounded in the last step
+
+
+def solve_start(problem: Loop2Problem, x0, lbx, ubx, p, *, warm: bool = False) -> Run:
+    """Steps 1-3 of the module docstring from x0 (`warm`: the warm solvers, for starts at
+    an earlier optimum)."""
+    its, seconds, steps = 0, 0.0, 0
+
+    def step(solver, x, lo, hi):
+        nonlocal its, seconds, steps
+        t0 = time.perf_counter()
+        sol = solver(x0=x, lbx=lbx, ubx=ubx, lbg=lo, ubg=hi, p=p)
+        seconds += time.perf_counter() - t0
+        stats = solver.stats()
+        its += int(stats["iter_count"])
+        steps += 1
+        return stats["return_status"], np.asarray(sol["x"]).ravel(), float(sol["f"])
+
+    free, _, lbg, ubg = problem.nlp_free  # built first: the others only when needed
+    status, x, f = step(problem.warm_solver_free if warm else free, x0, lbg, ubg)
+    nc = problem.n_clearance
+    active = np.zeros(nc, dtype=bool)  # rows of a keypoint, bounded at every keypoint
+    if not nc:
+        return Run(status, its, seconds, f, x, steps, 0)
+    tol = problem.task.solver.constr_viol_tol
+    threshold = problem.clearance_thresholds
+    for k in range(ROUNDS + 1):
+        if status not in _CONVERGED:
+            break
+        values = np.asarray(problem.clearance_values(x)).ravel()
+        if np.all(values >= -tol):  # every row holds (NaN does not)
+            break
+        near = (~(values >= threshold)).reshape(problem.m, nc).any(axis=0)
+        if k == ROUNDS or not np.any(near & ~active):  # every row bounded, IPOPT decides
+            active[:] = True
+            solver, _, lo, hi = problem.nlp
+            solver = problem.warm_solver if warm else solver
+        else:
+            active |= near
+            solver, lo, hi = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
+        status, x, f = step(solver, x0, lo, hi)
+    return Run(status, its, seconds, f, x, steps, int(active.sum()))

@@ -1,0 +1,85 @@
+"""Loop 2's clearance rows as an active set (kinematics/activeset.py) and the start screening
+against collisions (kinematics/starts.py): what they accept holds in the full NLP and in the
+exact distances."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from synth_cli.bodies import BodySettings
+from synth_cli.kinematics import NominalLinks, examples
+from synth_cli.kinematics.activeset import solve_start
+from synth_cli.kinematics.problems import cached_problem
+from synth_cli.kinematics.starts import generate_starts
+from synth_cli.task import build_trajectory, load_task
+
+TASKS = Path(__file__).resolve().parent.parent / "tasks"
+
+
+def _planar(self_collision=True, radius=0.02):
+    task = load_task(TASKS / "planar_pick_place.yaml")
+    task = dataclasses.replace(task, bodies=BodySettings(link_radius_m=radius,
+                                                         self_collision=self_collision))
+    problem, kin, _ = cached_problem(examples.planar_rrr(), task, build_trajectory(task))
+    return task, problem, kin
+
+
+def _x0(problem, st):
+    lbx, ubx = problem.x_bounds()
+    return np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, NominalLinks()),
+                   lbx, ubx), lbx, ubx
+
+
+def test_screening_discards_colliding_starts():
+    """Every screened start clears by the safety distance at every keypoint (exact
+    distances); the same samples screened without bodies include colliding ones (thick
+    links, so that collisions are common)."""
+    task, problem, kin = _planar(radius=0.08)
+    safety = task.environment.safety_distance_m
+    starts, _ = generate_starts(problem, kin, np.random.default_rng(4), 16)
+    assert starts and all(s.screened for s in starts)
+    for st in starts:
+        assert problem.clearances(st.q, st.rho).values.min() >= safety
+    _, free, free_kin = _planar(self_collision=False, radius=0.08)
+    loose, _ = generate_starts(free, free_kin, np.random.default_rng(4), 16)
+    worst = [problem.clearances(st.q, st.rho).values.min() for st in loose]
+    assert min(worst) < safety  # the check can fail: unscreened samples collide
+
+
+def test_active_set_results_satisfy_every_clearance_row():
+    """A converged run's x satisfies every clearance row of the full NLP; where the NLP
+    without rows ends in a collision, more steps follow (from the start: another local
+    optimum, not necessarily a worse one)."""
+    task, problem, kin = _planar()
+    starts, _ = generate_starts(problem, kin, np.random.default_rng(task.seed), 6)
+    tol = task.solver.constr_viol_tol
+    free_solver, _, lbg, ubg = problem.nlp_free
+    more = 0
+    for st in starts:
+        x0, lbx, ubx = _x0(problem, st)
+        p = problem.parameters(NominalLinks(), st.sign)
+        run = solve_start(problem, x0, lbx, ubx, p)
+        if run.status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+            continue
+        assert np.asarray(problem.clearance_values(run.x)).min() >= -tol
+        if run.steps > 1:
+            more += 1
+            free = free_solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=p)
+            assert np.asarray(problem.clearance_values(free["x"])).min() < -tol
+    assert more  # the planar optimum without bodies collides (test_collision_synthesis)
+
+
+def test_without_rows_one_plain_solve():
+    """Nothing checked: one IPOPT solve of the plain NLP, the same x bit for bit."""
+    task, problem, kin = _planar(self_collision=False)
+    assert problem.n_clearance == 0 and problem.nlp_free is problem.nlp
+    st = generate_starts(problem, kin, np.random.default_rng(2), 1)[0][0]
+    x0, lbx, ubx = _x0(problem, st)
+    p = problem.parameters(NominalLinks(), st.sign)
+    solver, _, lbg, ubg = problem.nlp
+    plain = np.asarray(solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=p)["x"]).ravel()
+    run = solve_start(problem, x0, lbx, ubx, p)
+    assert run.steps == 1 and np.array_equal(run.x, plain)

@@ -61,7 +61,7 @@ def test_active_set_results_satisfy_every_clearance_row():
     for st in starts:
         x0, lbx, ubx = _x0(problem, st)
         p = problem.parameters(NominalLinks(), st.sign)
-        run = solve_start(problem, x0, lbx, ubx, p)
+        run = solve_start(problem, kin, x0, lbx, ubx, p)
         if run.status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
             continue
         assert np.asarray(problem.clearance_values(run.x)).min() >= -tol
@@ -81,5 +81,5 @@ def test_without_rows_one_plain_solve():
     p = problem.parameters(NominalLinks(), st.sign)
     solver, _, lbg, ubg = problem.nlp
     plain = np.asarray(solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=p)["x"]).ravel()
-    run = solve_start(problem, x0, lbx, ubx, p)
+    run = solve_start(problem, kin, x0, lbx, ubx, p)
     assert run.steps == 1 and np.array_equal(run.x, plain)

@@ -15,6 +15,10 @@ clearance row of the full NLP holds at it:
 2. every clearance row is evaluated at the result; when none is violated (by more than
    IPOPT's constraint tolerance), the result satisfies the full NLP, and since the rows that
    were left out hold there it is a KKT point of the full NLP as well: done;
+   The pairs left out are checked along the whole trajectory as well (exact distances at
+   every sample): a pair closer than the safety distance plus half the NLP margin there,
+   e.g. two links that passed through each other between keypoints while no row bounded
+   them, joins the active set as in 3.
 3. otherwise every row (pair, or body and obstacle part) that comes within
    ACTIVATION_BAND_M of its bound at any keypoint joins the active set at every keypoint
    (the set only grows), and the NLP with only the active rows (`Loop2Problem.nlp_rows`,
@@ -35,6 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .clearance import NLP_MARGIN_M
+from .ik import trajectory_ik
 from .nlp import Loop2Problem
 
 ROUNDS = 3
@@ -52,9 +58,23 @@ class Run:
     active: int  # clearance rows of a keypoint bounded in the last step
 
 
-def solve_start(problem: Loop2Problem, x0, lbx, ubx, p, *, warm: bool = False) -> Run:
+def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
+    """Labels of the pairs closer than the safety distance plus the NLP margin on any sample
+    of the whole trajectory at x (empty when the inverse kinematics fails there: the
+    candidate's check reports that)."""
+    rho, _, kq, kqd, kqdd = problem.unpack(x)
+    rho = np.clip(rho, problem.rho_lo, problem.rho_hi)  # as the candidate's
+    q = trajectory_ik(problem, kin, rho, kq, kqd, kqdd)[0]
+    if not np.all(np.isfinite(q)):
+        return set()
+    cl = problem.clearances(q, rho)
+    low = cl.minimum() < problem.environment.safety_distance_m + NLP_MARGIN_M / 2
+    return {label for label, bad in zip(cl.labels, low) if bad}
+
+
+def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = False) -> Run:
     """Steps 1-3 of the module docstring from x0 (`warm`: the warm solvers, for starts at
-    an earlier optimum)."""
+    an earlier optimum; kin: the problem's `BatchKinematics`)."""
     its, seconds, steps = 0, 0.0, 0
 
     def step(solver, x, lo, hi):
@@ -79,9 +99,14 @@ def solve_start(problem: Loop2Problem, x0, lbx, ubx, p, *, warm: bool = False) -
         if status not in _CONVERGED:
             break
         values = np.asarray(problem.clearance_values(x)).ravel()
-        if np.all(values >= -tol):  # every row holds (NaN does not)
-            break
         near = (~(values >= threshold)).reshape(problem.m, nc).any(axis=0)
+        if np.all(values >= -tol):  # every row holds at the keypoints (NaN does not)
+            # a pair left out may pass through its partner between keypoints
+            close = _trajectory_pairs(problem, kin, x)
+            extra = np.array([lab in close for lab in problem.clearance_labels]) & ~active
+            if not extra.any():
+                break
+            near = near | extra
         if k == ROUNDS or not np.any(near & ~active):  # every row bounded, IPOPT decides
             active[:] = True
             solver, _, lo, hi = problem.nlp

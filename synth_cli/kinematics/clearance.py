@@ -92,11 +92,14 @@ def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> c
     return clearance_rows(bodies, env, frames, t_ee, 0.0)[0]
 
 
-def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee,
-                   band_m: float) -> tuple[ca.SX, np.ndarray]:
+def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee, band_m: float,
+                   labels: list | None = None) -> tuple[ca.SX, np.ndarray]:
     """(g, thresholds): `keypoint_clearance`'s rows and, per row, the value g takes where the
     row's distance exceeds what the row requires by band_m (every row is increasing in its
-    distance, so g < threshold exactly when that distance is within band_m of its bound)."""
+    distance, so g < threshold exactly when that distance is within band_m of its bound).
+    `labels` (a list) receives per row the pair label of `RobotBodies.clearances`."""
+    labels = [] if labels is None else labels
+    names = [b.name for b in bodies.bodies]
     allf = [frames[:, 4 * k:4 * k + 4] for k in range(frames.shape[1] // 4)] + [t_ee]
 
     def point(fi, pt, rest):
@@ -114,12 +117,14 @@ def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee,
         if c > 0:
             g.append(segment_segment_sq(*ends[i], *ends[k]) / c**2 - 1)
             thr.append((c + band_m) ** 2 / c**2 - 1)
+            labels.append((names[i], names[k]))
     for ob in env.obstacles:
         for i, (a, b) in enumerate(ends):
             if ob.kind is ShapeKind.SPHERE:
                 c = r[i] + ob.size_m[0] + safety
                 g.append(point_segment_sq(ob.centre, a, b) / c**2 - 1)
                 thr.append((c + band_m) ** 2 / c**2 - 1)
+                labels.append((names[i], f"obstacle {ob.name}"))
                 continue
             half = ca.sumsqr(b - a) / (2 * (COVER_POINTS - 1)) ** 2
             rad = ca.sqrt(r[i] ** 2 + half)
@@ -128,12 +133,14 @@ def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee,
                 p = a + (j / (COVER_POINTS - 1)) * (b - a)
                 g.append((_sdf(ob, p) - rad - safety) / scale)
                 thr.append(band_m / scale)
+                labels.append((names[i], f"obstacle {ob.name}"))
     for i in bodies.moving:
         a, b = ends[i]
         for p in (a, b):
             if env.floor_z_m is not None:
                 g.append(p[2] - env.floor_z_m - r[i] - safety)
                 thr.append(band_m)
+                labels.append((names[i], "floor"))
             sp = env.space
             if sp is None:
                 continue
@@ -144,6 +151,7 @@ def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee,
                 half = ca.DM(np.asarray(sp.size_m) / 2 - r[i] - safety)
                 g += [half - local, half + local]
                 thr += [band_m] * 6
+                labels += [(names[i], "installation space")] * 6
             else:
                 lo, hi = sp.z_range_m
                 inner = sp.radius_m - r[i] - safety
@@ -153,6 +161,7 @@ def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee,
                 # wall distance inner - |dxy| >= band  <=>  g >= 1 - (inner - band)^2 / inner^2
                 wall = 1.0 if band_m >= inner else 1 - (inner - band_m) ** 2 / inner**2
                 thr += [wall, band_m, band_m]
+                labels += [(names[i], "installation space")] * 3
     if not g:
         return ca.SX(0, 1), np.zeros(0)
     return ca.vertcat(*g), np.array(thr, dtype=float)

@@ -56,7 +56,7 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
                     and len({r.status for r, _ in runs}) == 1:
                 break  # the first `stop` starts all failed alike
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
-            run = solve_start(problem, x0, lbx, ubx, problem.parameters(links, st.sign),
+            run = solve_start(problem, kin, x0, lbx, ubx, problem.parameters(links, st.sign),
                               warm=warm)
             record = StartRecord(SolverStatus.from_ipopt(run.status), run.iterations,
                                  run.seconds, run.objective, st.sign, st.screened)

@@ -316,9 +316,17 @@ class Loop2Problem:
         n, nr = self.n, self.chain.n_rho
         rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
         frames, t_ee = self.model.fk(blk[:n], rc[:nr])
+        labels: list = []
         g, thr = clearance_rows(self.bodies, self.environment, frames, t_ee,
-                                ACTIVATION_BAND_M)
+                                ACTIVATION_BAND_M, labels)
+        self._clearance_labels = tuple(labels)
         return rc, blk, g, thr
+
+    @property
+    def clearance_labels(self) -> tuple[tuple[str, str], ...]:
+        """Per clearance row of a keypoint: its pair label (`RobotBodies.clearances`)."""
+        self._clearance_sx  # noqa: B018
+        return self._clearance_labels
 
     @cached_property
     def _clearance_fns(self) -> dict:

@@ -5,10 +5,16 @@ Each value is ``"<number> <unit>"`` (plain numbers for ratio and efficiency) or 
 ...}``. Unknown keys, missing required fields, wrong units, non-positive values, efficiencies
 outside (0, 1], peaks below ratings and duplicate names are a CatalogError naming the file, the
 entry and the field. Entries are sorted by size (so neighbouring gene values are similar parts).
+
+A process keeps what it loaded (the records are frozen), keyed by the file's path and the
+sha256 of its bytes: a worker parses each catalog once, not once per structure (PyYAML took
+0.1-0.2 s of CPU per structure for the default catalogs), and an edited file is read again.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 from pathlib import Path
 
 
@@ -76,6 +82,28 @@ _ORDER = {"motor": [("peak_torque_nm", "rated_torque_nm")],
           "gear": [("repeated_peak_torque_nm", "rated_torque_nm"),
                    ("momentary_peak_torque_nm", "repeated_peak_torque_nm")],
           "linear drive": [("peak_force_n", "rated_force_n")]}
+
+
+_LOADED: dict[tuple[str, str, str], object] = {}
+_MAX_LOADED = 32
+
+
+def _memo(loader):
+    """`loader(path)` once per (path, contents) in this process; errors are not kept."""
+    @functools.wraps(loader)
+    def load(path):
+        path = Path(path)
+        try:
+            digest = hashlib.sha256(path.read_bytes()).hexdigest()
+        except OSError:
+            return loader(path)  # raises the loader's own one-line error
+        key = (loader.__name__, str(path), digest)
+        if key not in _LOADED:
+            if len(_LOADED) >= _MAX_LOADED:
+                _LOADED.pop(next(iter(_LOADED)))
+            _LOADED[key] = loader(path)
+        return _LOADED[key]
+    return load
 
 
 def _read(path: Path, key: str) -> list:
@@ -184,6 +212,7 @@ def _unique(items, path, what):
     return items
 
 
+@_memo
 def load_motors(path) -> tuple[Motor, ...]:
     path = Path(path)
     out = []
@@ -194,6 +223,7 @@ def load_motors(path) -> tuple[Motor, ...]:
     return _unique(tuple(sorted(out, key=lambda m: (m.rated_torque_nm, m.mass_kg))), path, "motor")
 
 
+@_memo
 def load_gears(path) -> tuple[Gear, ...]:
     path = Path(path)
     out = []
@@ -205,6 +235,7 @@ def load_gears(path) -> tuple[Gear, ...]:
     return _unique(tuple(sorted(out, key=key)), path, "gear")
 
 
+@_memo
 def load_linear_drives(path) -> tuple[LinearDrive, ...]:
     path = Path(path)
     out = []
@@ -216,6 +247,7 @@ def load_linear_drives(path) -> tuple[LinearDrive, ...]:
     return _unique(tuple(sorted(out, key=key)), path, "linear drive")
 
 
+@_memo
 def load_tubes(path) -> TubeSet:
     path = Path(path)
     data = _read(path, "*")

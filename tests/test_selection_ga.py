@@ -41,3 +41,28 @@ def test_ga_finds_the_exhaustive_optimum(case):
         assert res.n_evaluations < total / 3
         hits += abs(res.best.mass_kg - best_f) <= 1e-9 * best_f
     assert hits >= 9
+
+
+def test_ga_in_float32_reports_float64_values_and_keeps_the_optimum(case):
+    """The GA evaluates in float32 by default (SelectionSettings.ga_dtype); everything it
+    reports is the float64 evaluation of its genomes, and on this case it finds the same
+    designs as a GA evaluating in float64."""
+    stack, small = case
+    base = dict(population=20, generations=40, stall_generations=15)
+    exact = design_problem(stack, small, Payload(2.0), SelectionSettings(**base))
+    for seed in range(4):
+        fast = select_drivetrain(stack, small, Payload(2.0), np.random.default_rng(seed),
+                                 SelectionSettings(**base))
+        slow = select_drivetrain(stack, small, Payload(2.0), np.random.default_rng(seed),
+                                 SelectionSettings(**base, ga_dtype="float64"))
+        assert fast.best is not None and fast.best.genome == slow.best.genome
+        ref = exact.describe([fast.best.genome])[0]
+        assert fast.best.mass_kg == ref.mass_kg
+        got = np.array([v for _, v in fast.best.constraints])
+        want = np.array([v for _, v in ref.constraints])
+        # float64 (a block of other size sums in another order: ulps), not float32 (~1e-7)
+        assert np.allclose(got + 1, want + 1, rtol=1e-13, atol=0)
+        f32 = design_problem(stack, small, Payload(2.0),
+                             SelectionSettings(**base, dtype="float32"))
+        g32 = f32.evaluate(np.array([fast.best.genome])).G[0]
+        assert not np.allclose(g32 + 1, want + 1, rtol=1e-13, atol=0)

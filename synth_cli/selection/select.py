@@ -115,8 +115,10 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
     genomes the GA's first population starts with (e.g. another GA's `population`)."""
     settings = settings or SelectionSettings()
     start = time.perf_counter()
-    problem = design_problem(stack, catalogs, payload, settings, extra_delta, budgets, radii)
-    check = problem if settings.dtype == "float64" else \
+    # the GA evaluates in settings.ga_dtype; what is reported is evaluated again in float64
+    problem = design_problem(stack, catalogs, payload, replace(settings, dtype=settings.ga_dtype),
+                             extra_delta, budgets, radii)
+    check = problem if settings.ga_dtype == "float64" else \
         design_problem(stack, catalogs, payload, replace(settings, dtype="float64"), extra_delta,
                        budgets, radii)
     upper = problem.space.upper

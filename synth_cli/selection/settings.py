@@ -97,6 +97,9 @@ class SelectionSettings:
     mutation_rate: float | None = None   # per gene; default 1 / number of genes
     chunk: int = 64                      # designs per evaluation block (cache-friendly)
     dtype: str = "float64"               # "float32" halves memory traffic (about 1e-7 relative)
+    # the GA's own evaluations (select_drivetrain); its final population is re-evaluated in
+    # float64, so every reported value is float64 and only the GA's path may differ
+    ga_dtype: str = "float32"
     threads: int = 1                     # Python threads splitting a population (BLAS at 1)
     accuracy: Accuracy | None = None     # tool-point accuracy limits (None: not evaluated)
 
@@ -110,6 +113,8 @@ class SelectionSettings:
                   (0 <= self.crossover_rate <= 1, "crossover_rate must be in [0, 1]"),
                   (self.chunk >= 1, "chunk must be at least 1"),
                   (self.dtype in ("float64", "float32"), "dtype must be float64 or float32"),
+                  (self.ga_dtype in ("float64", "float32"),
+                   "ga_dtype must be float64 or float32"),
                   (self.threads >= 1, "threads must be at least 1"),
                   (1 <= len(self.objectives) <= 2, "one or two objectives")]
         for ok, msg in checks:

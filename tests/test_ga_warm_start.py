@@ -5,6 +5,7 @@ a warm cache."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +32,27 @@ def test_warm_started_ga_is_no_worse_than_its_start():
     if cv[0] == 0:
         assert warm.feasible and warm.best.objective <= float(f[0]) * (1 + 1e-6)
     assert not np.array_equal(warm.population, cold.population)
+
+
+def test_warm_start_seeds_only_the_best_share(monkeypatch):
+    """SelectionSettings.warm_start_share: the GA starts from the best designs of the given
+    ranked population (10 % by default, at least one); the rest is drawn at random."""
+    from test_selection_ga import case
+    from synth_cli.selection import Payload, SelectionSettings, select_drivetrain
+    import synth_cli.selection.select as select
+
+    stack, catalogs = case.__wrapped__()
+    seen = []
+    real = select.run_ga
+    monkeypatch.setattr(select, "run_ga", lambda *a, initial=None, **k: (
+        seen.append(initial), real(*a, initial=initial, **k))[1])
+    settings = SelectionSettings(population=24, generations=3, stall_generations=3)
+    first = select_drivetrain(stack, catalogs, Payload(2.0), np.random.default_rng(1), settings)
+    for share, kept in ((0.1, 2), (0.01, 1), (1.0, 24)):
+        select_drivetrain(stack, catalogs, Payload(2.0), np.random.default_rng(2),
+                          replace(settings, warm_start_share=share), initial=first.population)
+        assert np.array_equal(seen[-1], first.population[:kept])
+    assert seen[0] is None
 
 
 def _task_with_warm_start(tmp_path: Path) -> Path:

@@ -124,6 +124,9 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
     upper = problem.space.upper
     if initial is not None and np.shape(initial)[-1] != np.size(upper):
         initial = None  # another design space: no warm start
+    if initial is not None:  # its best designs; the rest of the population stays random
+        initial = np.atleast_2d(initial)[:max(1, round(settings.warm_start_share
+                                                        * settings.population))]
     res = run_ga(problem.objective_and_violation, upper, rng,
                  population=settings.population, generations=settings.generations,
                  stall_generations=settings.stall_generations,

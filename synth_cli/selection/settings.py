@@ -95,13 +95,18 @@ class SelectionSettings:
     stall_generations: int = 25
     crossover_rate: float = 0.9
     mutation_rate: float | None = None   # per gene; default 1 / number of genes
-    chunk: int = 64                      # designs per evaluation block (cache-friendly)
+    # designs per evaluation block: a default population is one block (n rows x 1000 samples x
+    # 128 designs in float32 stay in a 2 MiB L2 up to n = 4; 25 % faster than 64 in float32)
+    chunk: int = 128
     dtype: str = "float64"               # "float32" halves memory traffic (about 1e-7 relative)
     # the GA's own evaluations (select_drivetrain); its final population is re-evaluated in
     # float64, so every reported value is float64 and only the GA's path may differ
     ga_dtype: str = "float32"
     threads: int = 1                     # Python threads splitting a population (BLAS at 1)
     accuracy: Accuracy | None = None     # tool-point accuracy limits (None: not evaluated)
+    # a warm-started GA (select_drivetrain's `initial`) starts from this share of the given
+    # ranked population (its best designs, at least one), the rest drawn at random
+    warm_start_share: float = 0.1
 
     def __post_init__(self):
         if isinstance(self.objectives, str):
@@ -112,6 +117,7 @@ class SelectionSettings:
                   (self.stall_generations >= 1, "stall_generations must be at least 1"),
                   (0 <= self.crossover_rate <= 1, "crossover_rate must be in [0, 1]"),
                   (self.chunk >= 1, "chunk must be at least 1"),
+                  (0 < self.warm_start_share <= 1, "warm_start_share must be in (0, 1]"),
                   (self.dtype in ("float64", "float32"), "dtype must be float64 or float32"),
                   (self.ga_dtype in ("float64", "float32"),
                    "ga_dtype must be float64 or float32"),

@@ -2,11 +2,11 @@
 
 What grows with N_T in one structure's job, in float64 numbers per sample for n joints:
 the internal-wrench regressor stack (6n x 10n), the full and the base-parameter regressor
-stacks (n x 10n each, at most), and loop 3's torque block (n rows per design, 64 designs per
+stacks (n x 10n each, at most), and loop 3's torque block (n rows per design, 128 designs per
 block). That is a lower bound: a job's peak resident memory (`/usr/bin/time -f %M`, one
 structure, --workers 1, N_T = 200 -> 4000 resp. 500 -> 4000) grows by about 18 kB per sample
-for the 2T1R test task's S3RRR1 (n = 3; bound 7.3 kB) and 72 kB for S6PPPRRR1 of the 3T3R
-example (n = 6; bound 26 kB), 2.5 to 2.8 times the bound, from temporaries of the inverse
+for the 2T1R test task's S3RRR1 (n = 3; bound 8.8 kB) and 72 kB for S6PPPRRR1 of the 3T3R
+example (n = 6; bound 29 kB), 2.0 to 2.5 times the bound, from temporaries of the inverse
 kinematics, the compiled evaluations and the GA. The main process keeps, per
 structure, q, qd, qdd and tau (4 n numbers per sample) until the results file is written.
 
@@ -21,7 +21,7 @@ from pathlib import Path
 
 from ..errors import ConfigError
 
-GA_BLOCK = 64  # designs per loop-3 evaluation block (selection settings' default chunk)
+GA_BLOCK = 128  # designs per loop-3 evaluation block (selection settings' default chunk)
 
 
 def job_bytes_per_sample(n_joints: int) -> int:

@@ -47,9 +47,24 @@ def test_ga_in_float32_reports_float64_values_and_keeps_the_optimum(case):
     """The GA evaluates in float32 by default (SelectionSettings.ga_dtype); everything it
     reports is the float64 evaluation of its genomes, and on this case it finds the same
     designs as a GA evaluating in float64."""
+    import synth_cli.selection.select as select
+
     stack, small = case
     base = dict(population=20, generations=40, stall_generations=15)
     exact = design_problem(stack, small, Payload(2.0), SelectionSettings(**base))
+    dtypes, real = [], select.run_ga
+
+    def spy(evaluate, *a, **k):
+        dtypes.append(evaluate.__self__.evaluate.dtype)
+        return real(evaluate, *a, **k)
+    select.run_ga = spy
+    try:
+        for ga_dtype in ("float32", "float64"):
+            select_drivetrain(stack, small, Payload(2.0), np.random.default_rng(0),
+                              SelectionSettings(**{**base, "generations": 2}, ga_dtype=ga_dtype))
+    finally:
+        select.run_ga = real
+    assert dtypes == [np.float32, np.float64]
     for seed in range(4):
         fast = select_drivetrain(stack, small, Payload(2.0), np.random.default_rng(seed),
                                  SelectionSettings(**base))

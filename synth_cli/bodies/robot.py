@@ -15,6 +15,8 @@ Bodies (every one a capsule for the distance computations; see `distance`):
 - drive j (j = 1..n): the housing cylinder of radius R and length L centred at O_j along the
   joint axis z_j; for distances it is the capsule with the same axis segment of length L and
   radius R, which contains the cylinder (conservative by at most R at the two ends).
+Sizes are BodySettings' nominal ones (loop 2's first round) unless `BodySettings.sizes_m`
+names the body (the selected tube's outer radius, the selected drive's housing).
 
 Pairs checked for self-collision (the one place this rule lives): a body belongs to one link
 (a drive to both links its joint connects: j-1 and j). Two links are neighbours when no link
@@ -108,23 +110,27 @@ class RobotBodies:
         self.chain, self.settings, n = chain, settings, chain.n
         origin = (0.0, 0.0, 0.0)
         bodies = []
+        radius = lambda name, nominal: settings.size_of(name, nominal)[0]  # noqa: E731
         for i in range(n + 1):
             if not _zero_offset(chain, i) and settings.link_radius_m > 0:
-                bodies.append(Body(f"link{i}", BodyKind.LINK, (i,), settings.link_radius_m,
+                bodies.append(Body(f"link{i}", BodyKind.LINK, (i,),
+                                   radius(f"link{i}", settings.link_radius_m),
                                    i, origin, i + 1, origin))
         if settings.tool_radius_m > 0 and not _zero_offset(chain, n):
-            bodies.append(Body("tool", BodyKind.TOOL, (n,), settings.tool_radius_m,
+            bodies.append(Body("tool", BodyKind.TOOL, (n,),
+                               radius("tool", settings.tool_radius_m),
                                n, origin, n + 1, origin))
         if settings.payload_radius_m > 0:
             com = tuple(float(c) for c in payload_com_m)
-            bodies.append(Body("payload", BodyKind.PAYLOAD, (n,), settings.payload_radius_m,
+            bodies.append(Body("payload", BodyKind.PAYLOAD, (n,),
+                               radius("payload", settings.payload_radius_m),
                                n + 1, com, n + 1, com))
         if settings.drive_radius_m > 0:
-            half = settings.drive_length_m / 2
             for j in range(1, n + 1):
-                bodies.append(Body(f"drive{j}", BodyKind.DRIVE, (j - 1, j),
-                                   settings.drive_radius_m, j, (0.0, 0.0, -half), j,
-                                   (0.0, 0.0, half), settings.drive_length_m))
+                r_j, l_j = settings.size_of(f"drive{j}", settings.drive_radius_m,
+                                            settings.drive_length_m)
+                bodies.append(Body(f"drive{j}", BodyKind.DRIVE, (j - 1, j), r_j,
+                                   j, (0.0, 0.0, -l_j / 2), j, (0.0, 0.0, l_j / 2), l_j))
         self.bodies: tuple[Body, ...] = tuple(bodies)
         self.radii = np.array([b.radius_m for b in bodies])
 

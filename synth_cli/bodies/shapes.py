@@ -101,7 +101,13 @@ class BodySettings:
     """The nominal bodies of loop 2: link capsule radius, tool capsule (from the last joint
     frame to the tool point) and payload sphere radii (0: no such body), the drive housing
     (radius and length of the cylinder at each joint along its axis; 0: none) and whether
-    self-collision is checked."""
+    self-collision is checked.
+
+    `sizes_m` replaces the nominal size of single bodies by name: (name, radius_m, length_m),
+    the length used for drive housings only (0 keeps the nominal one). It is not a task key:
+    the pipeline sets it to the selected tubes' outer radii and drive housings for rounds 2
+    and 3 of loop 2 and for the final check (`synth_cli.pipeline.bodies`). Names that are no
+    body of the chain are ignored."""
 
     link_radius_m: float = 0.02
     tool_radius_m: float = 0.0
@@ -109,3 +115,12 @@ class BodySettings:
     drive_radius_m: float = 0.0
     drive_length_m: float = 0.0
     self_collision: bool = True
+    sizes_m: tuple[tuple[str, float, float], ...] = ()
+
+    def size_of(self, name: str, radius_m: float, length_m: float = 0.0
+                ) -> tuple[float, float]:
+        """(radius, length) of body `name` whose nominal size is (radius_m, length_m)."""
+        for key, radius, length in self.sizes_m:
+            if key == name:
+                return float(radius), float(length) if length > 0 else length_m
+        return radius_m, length_m

@@ -1,11 +1,21 @@
-"""The bodies between the loops: loop 2's clearance as loop 3's radius budgets, and the final
-design's bodies and clearances with the selected tube radii (for the results)."""
+"""The bodies between the loops: loop 2's clearance as loop 3's radius budgets, the selected
+design's body sizes for the next round of loop 2, and the final design's bodies and
+clearances with its real sizes on every sample (for the results).
+
+Real sizes of a selected design (`selected_sizes`): a link with a tube has the tube's outer
+radius; a drive body (when the task has drive bodies) is the envelope of the motor's and the
+transmission's housing cylinders, both centred at O_j on the joint axis (the placement loop 3's
+inertia uses): radius max(D_motor, D_trans) / 2, length max(L_motor, L_trans). Every other
+body keeps its nominal size (`task.bodies`).
+"""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
-from ..bodies import RobotBodies, radius_budgets, with_radii
+from ..bodies import RobotBodies, frames_at, radius_budgets
 
 CLEARANCE_TOLERANCE_M = 1e-6
 
@@ -15,7 +25,8 @@ def _bodies(task, cand) -> RobotBodies:
 
 
 def candidate_budgets(task, cand):
-    """(budgets, nominal radii by body) of a loop-2 candidate; (None, None) when unchecked."""
+    """(budgets, radii by body) of a loop-2 candidate found with `task`'s bodies (the
+    nominal ones, or a round's selected sizes); (None, None) when unchecked."""
     if cand.check.clearances is None:
         return None, None
     bodies = _bodies(task, cand)
@@ -23,20 +34,50 @@ def candidate_budgets(task, cand):
     return budgets, dict(zip(bodies.names, bodies.radii))
 
 
-def final_bodies(task, cand, space, genome) -> dict | None:
-    """The final design's bodies (tube links with the selected outer radius) and, per checked
-    pair, the smallest clearance over the trajectory and its sample; None when unchecked."""
-    bodies = _bodies(task, cand)
-    big_r = space.tube_properties(np.asarray([genome]))["R"][:, 0]
-    radii = {f"link{i + 1}": float(r) for i, r in zip(space.tube_links, big_r)}
-    radii = {k: v for k, v in radii.items() if k in bodies.names}
+def selected_sizes(task, space, genome) -> tuple[tuple[str, float, float], ...]:
+    """(name, radius_m, length_m) of the bodies whose size the selection decides: the tube
+    links and, when the task has drive bodies, the drives (length 0 for links)."""
+    from ..selection.parts import design_parts
+
+    x = np.asarray([genome])
+    big_r = space.tube_properties(x)["R"][:, 0]
+    sizes = [(f"link{i + 1}", float(r), 0.0) for i, r in zip(space.tube_links, big_r)]
+    if task.bodies.drive_radius_m > 0:
+        d = design_parts(space, genome, 0.0)["drives"]
+        for j in range(space.n):
+            sizes.append((f"drive{j + 1}",
+                          max(d["motor_diameter_m"][j], d["transmission_diameter_m"][j]) / 2,
+                          max(d["motor_length_m"][j], d["transmission_length_m"][j])))
+    return tuple((name, float(r), float(length)) for name, r, length in sizes)
+
+
+def with_sizes(task, sizes):
+    """`task` whose bodies have these sizes (loop 2's rounds 2 and 3)."""
+    return dataclasses.replace(task, bodies=dataclasses.replace(task.bodies, sizes_m=sizes))
+
+
+def real_clearances(task, cand, sizes):
+    """(bodies, Clearances on every sample) of a candidate with the bodies of `sizes`,
+    recomputed from its joint trajectory (the candidate's chain and q)."""
+    from ..symbolic import build_model
+
+    bodies = _bodies(with_sizes(task, sizes), cand)
+    a, b = bodies.endpoints(*frames_at(build_model(cand.chain), cand.q, cand.rho_vector))
+    return bodies, bodies.clearances(a, b, task.environment)
+
+
+def final_bodies(task, cand, space, genome) -> dict:
+    """The final design's bodies with its real sizes (`selected_sizes`) and, per checked
+    pair, the smallest clearance over all samples (recomputed with those sizes) and its
+    sample; ok: every pair clears by the safety distance."""
+    sizes = selected_sizes(task, space, genome)
+    bodies = _bodies(with_sizes(task, sizes), cand)
     listing = [{"name": b.name, "kind": b.kind.value, "links": list(b.links),
-                "radius_m": radii.get(b.name, b.radius_m), "length_m": b.length_m}
-               for b in bodies.bodies]
+                "radius_m": b.radius_m, "length_m": b.length_m} for b in bodies.bodies]
     if cand.check.clearances is None:
         return {"bodies": listing, "pairs": [], "min_m": np.zeros(0),
                 "sample": np.zeros(0), "ok": True, "worst": None}
-    final = with_radii(cand.check.clearances, bodies, radii)
+    _, final = real_clearances(task, cand, sizes)
     low = final.minimum()
     sample = final.values.argmin(axis=0) if len(final) else np.zeros(0, dtype=int)
     worst = final.worst()

@@ -3,10 +3,12 @@
     loop 2 (IPOPT) -> K kinematic candidates
     for each candidate: regressor stack (cached) -> loop 3 (GA) -> best drive train and tubes
     update loop 2's nominal link model with the selected drives and tubes (per joint: drive
-    masses, tube densities); solve loop 2 again warm-started from the best design so far (one
-    start; the NLP is built once, the links are its parameters) and select its drive train;
+    masses, tube densities) and, when loop 2 checks clearances, its bodies with the selected
+    sizes (tube outer radii, drive housings: `bodies.selected_sizes`); solve loop 2 again
+    warm-started from the best design so far (one start; the links are NLP parameters, the
+    body sizes are constants of a second NLP built for them) and select its drive train;
     repeat (at most MAX_ROUNDS rounds) until the selection no longer changes. The result is
-    the best design of all rounds.
+    the best design of all rounds, checked once more on every sample with its real sizes.
 
 Timings: "loop2" is loop 2 over all rounds, "loop2_warm" the part spent in rounds 2 and 3.
 
@@ -175,7 +177,7 @@ def run_structure(spec) -> StructureResult:
 
 def _run(spec) -> StructureResult:
     from ..kinematics import NominalLinks, synthesize
-    from .bodies import candidate_budgets, final_bodies
+    from .bodies import candidate_budgets, final_bodies, selected_sizes, with_sizes
     from ..regressors import regressor_stack
     from ..selection import SelectionSettings, design_problem, select_drivetrain
     from ..structures import get_structure
@@ -209,14 +211,15 @@ def _run(spec) -> StructureResult:
     gravity = np.asarray(task.gravity_m_s2, dtype=float)
     cache = spec.cache if spec.cache else None
     links = NominalLinks()
+    round_task = task  # loop 2's task of this round: its bodies have the selected sizes
     selection, best, kin = None, None, None
     population = None  # the previous GA's final population (drivetrain.warm_start)
     rounds = 0
     for rounds in range(1, MAX_ROUNDS + 1):
         t_loop2 = time.perf_counter()
         # rounds 2 and 3 refine the best design so far: one warm start from its kinematics
-        kin = timed("loop2", synthesize, structure, task, rng_kin, trajectory=traj, links=links,
-                    warm_start=(best.candidate,) if best is not None else ())
+        kin = timed("loop2", synthesize, structure, round_task, rng_kin, trajectory=traj,
+                    links=links, warm_start=(best.candidate,) if best is not None else ())
         if rounds > 1:
             timings["loop2_warm"] = (timings.get("loop2_warm", 0.0)
                                      + time.perf_counter() - t_loop2)
@@ -230,7 +233,7 @@ def _run(spec) -> StructureResult:
         for cand in kin.candidates:
             stack = timed("regressors", regressor_stack, cand.chain, cand.rho_vector, cand.q,
                           cand.qd, cand.qdd, gravity, cand.t_s, cache=cache)
-            budgets, radii = candidate_budgets(task, cand)
+            budgets, radii = candidate_budgets(round_task, cand)
             design = timed("loop3", select_drivetrain, stack, catalogs, payload, rng_sel,
                            settings, budgets=budgets, radii=radii,
                            initial=population if d.warm_start else None)
@@ -255,11 +258,16 @@ def _run(spec) -> StructureResult:
             break
         selection = new_selection
         links = _nominal_links(round_best.design.best, round_best.problem.space, NominalLinks)
+        if round_best.candidate.check.clearances is not None:  # loop 2 checks the bodies
+            round_task = with_sizes(task, selected_sizes(task, round_best.problem.space,
+                                                         round_best.design.best.genome))
     result = _result(structure, best, timings, rounds, payload)
     bodies = final_bodies(task, best.candidate, best.problem.space, best.design.best.genome)
     result.bodies, result.clearance_pairs = bodies["bodies"], tuple(map(tuple, bodies["pairs"]))
     result.clearance_min_m, result.clearance_sample = bodies["min_m"], bodies["sample"]
-    if not bodies["ok"]:  # loop 3's radius rows make this unreachable; never report it ok
+    # loop 3's radius rows keep the tubes inside loop 2's clearance; drive housings are not
+    # among them (their round's nominal or selected size is): never report a collision ok
+    if not bodies["ok"]:
         (body, other), k, value = bodies["worst"]
         result.status = Status.INFEASIBLE
         result.message = (f"final design: {body} comes within {other} at t = "

@@ -98,6 +98,7 @@ def normalized_task_text(task) -> str:
     """The task as canonical JSON, catalog and CSV contents identified by their sha256."""
     data = dataclasses.asdict(task)
     data.pop("source", None)
+    data["bodies"].pop("sizes_m", None)  # not a task key (the pipeline's rounds set it)
     data["catalog_sha256"] = {k: _file_sha(v) for k, v in dataclasses.asdict(task.catalogs).items()}
     path = getattr(task.trajectory, "path", None)
     if path is not None:
@@ -107,8 +108,10 @@ def normalized_task_text(task) -> str:
 
 def environment_json(task) -> str:
     """The root attribute `environment`: the task's environment and bodies sections."""
+    bodies = dataclasses.asdict(task.bodies)
+    bodies.pop("sizes_m", None)  # not a task key (the pipeline's rounds set it)
     return json.dumps({"environment": dataclasses.asdict(task.environment),
-                       "bodies": dataclasses.asdict(task.bodies)}, sort_keys=True,
+                       "bodies": bodies}, sort_keys=True,
                       default=lambda o: getattr(o, "value", str(o)))
 
 

@@ -1,0 +1,123 @@
+"""Rounds 2 and 3 of loop 2 use the selected sizes as the bodies, and the final design clears
+by the safety distance with its real sizes on every sample (recomputed here, and by Coal)."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from synth_cli.bodies import RobotBodies, frames_at
+from synth_cli.kinematics import examples, synthesize
+from synth_cli.pipeline.bodies import with_sizes
+from synth_cli.symbolic import build_model
+from synth_cli.task import load_task
+
+coal = pytest.importorskip("coal")
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _coal_clearances(bodies, a, b, radii, step):
+    """Smallest Coal distance of every self-collision pair over every `step`-th sample."""
+    from tests.test_bodies_coal import capsule, coal_distance
+    out = np.inf
+    for s in range(0, a.shape[0], step):
+        for i, k in bodies.self_pairs:
+            out = min(out, coal_distance(*capsule(a[s, i], b[s, i], radii[i]),
+                                         *capsule(a[s, k], b[s, k], radii[k])))
+    return out
+
+
+def _real(task, cand, sizes):
+    """Bodies with `sizes` (by hand: nominal radius unless named), endpoints, radii."""
+    bodies = RobotBodies(cand.chain, task.bodies, task.payload.com_m)
+    named = {name: r for name, r, _ in sizes}
+    radii = np.array([named.get(n, r) for n, r in zip(bodies.names, bodies.radii)])
+    a, b = bodies.endpoints(*frames_at(build_model(cand.chain), cand.q, cand.rho_vector))
+    return bodies, a, b, radii
+
+
+def test_round_two_with_the_selected_radii_clears_where_the_nominal_one_collides():
+    """The planar RRR's self-collision constraint is active at its optimum with the nominal
+    20 mm links; with tubes of 35 mm radius, the round-2 optimum solved with the nominal radii
+    comes closer than the safety distance, the one solved with the selected radii does not."""
+    task = load_task(ROOT / "tasks" / "planar_pick_place.yaml")
+    task = dataclasses.replace(task, n_samples=300)
+    structure = examples.planar_rrr()
+    first = synthesize(structure, task, np.random.default_rng(task.seed))
+    assert first.feasible, first.reason
+    sizes = tuple((f"link{i}", 0.035, 0.0) for i in range(4))  # larger than nominal
+    bigger = with_sizes(task, sizes)
+    assert [b.radius_m for b in RobotBodies(first.candidates[0].chain, bigger.bodies).bodies
+            if b.kind.value == "link"] == [0.035] * 3  # link0 has no body (base at O_1)
+    safety = task.environment.safety_distance_m
+    warm = (first.candidates[0],)
+    nominal = synthesize(structure, task, np.random.default_rng(2), warm_start=warm)
+    selected = synthesize(structure, bigger, np.random.default_rng(2), warm_start=warm)
+    assert nominal.feasible and selected.feasible, (nominal.reason, selected.reason)
+    bodies, a, b, radii = _real(task, nominal.candidates[0], sizes)
+    assert bodies.self_pairs
+    assert _coal_clearances(bodies, a, b, radii, 1) < safety - 1e-3
+    for cand in selected.candidates:
+        bodies, a, b, radii = _real(task, cand, sizes)
+        assert _coal_clearances(bodies, a, b, radii, 1) >= safety - 1e-6
+        # loop 2's own exact check used the selected radii
+        assert cand.check.clearances.values.min() >= safety - 1e-6
+        np.testing.assert_allclose(cand.check.clearances.values.min(),
+                                   _coal_clearances(bodies, a, b, radii, 1), atol=1e-6)
+
+
+def test_the_pipeline_passes_the_selected_tubes_to_the_next_round(monkeypatch):
+    """run_structure: loop 2 of round k + 1 gets the tube outer radii of round k's selection
+    (here larger than the nominal 8 mm), and the reported design clears by the safety
+    distance with its selected radii on every sample (Coal)."""
+    import synth_cli.kinematics as kinematics
+    import synth_cli.selection as selection
+    from synth_cli.pipeline.job import run_structure
+    from synth_cli.pipeline.run import JobSpec
+    from synth_cli.results import Status
+
+    path = ROOT / "tests" / "resources" / "tiny_2t1r.yaml"
+    raw = yaml.safe_load(path.read_text())
+    raw["bodies"] = {"link_radius_m": 0.008}
+    loop2_sizes, loop3_best = [], []
+    real_synthesize, real_select = kinematics.synthesize, selection.select_drivetrain
+
+    def spy_synthesize(structure, task, *a, **k):
+        loop2_sizes.append(dict((n, r) for n, r, _ in task.bodies.sizes_m))
+        return real_synthesize(structure, task, *a, **k)
+
+    def spy_select(*a, **k):
+        design = real_select(*a, **k)
+        loop3_best.append((len(loop2_sizes), design.best))
+        return design
+
+    monkeypatch.setattr(kinematics, "synthesize", spy_synthesize)
+    monkeypatch.setattr(selection, "select_drivetrain", spy_select)
+    result = run_structure(JobSpec(yaml.safe_dump(raw), str(path), "S3RRR1", 3, None))
+    assert result.status is Status.OK, result.message
+    assert len(loop2_sizes) >= 2 and loop2_sizes[0] == {}  # round 1: nominal
+    for k in range(1, len(loop2_sizes)):
+        (best,) = [d for r, d in loop3_best if r == k]  # one candidate per round
+        expected = {f"link{link}": od / 2 for link, od, _ in best.tubes}
+        assert loop2_sizes[k] == pytest.approx(expected)
+        assert min(expected.values()) > 0.008
+    # the reported bodies have the selected radii; Coal agrees they clear on every sample
+    task = load_task(path)
+    stored = {b["name"]: b["radius_m"] for b in result.bodies}
+    from synth_cli.results.robot import chain_of
+    chain, rho = chain_of(result)
+    bodies = RobotBodies(chain, dataclasses.replace(task.bodies, link_radius_m=0.008))
+    radii = np.array([stored[n] for n in bodies.names])
+    tubes = {f"link{i + 1}": od / 2 for i, od in enumerate(result.tubes["outer_diameter_m"])
+             if np.isfinite(od)}
+    assert tubes and {n: stored[n] for n in tubes} == pytest.approx(tubes)
+    assert min(tubes.values()) > 0.008
+    a, b = bodies.endpoints(*frames_at(build_model(chain), result.q, rho))
+    low = _coal_clearances(bodies, a, b, radii, 1)
+    safety = task.environment.safety_distance_m
+    assert low >= safety - 1e-6
+    np.testing.assert_allclose(low, result.clearance_min_m.min(), atol=1e-6)

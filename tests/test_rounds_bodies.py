@@ -121,3 +121,23 @@ def test_the_pipeline_passes_the_selected_tubes_to_the_next_round(monkeypatch):
     safety = task.environment.safety_distance_m
     assert low >= safety - 1e-6
     np.testing.assert_allclose(low, result.clearance_min_m.min(), atol=1e-6)
+
+
+def test_sizes_replace_single_bodies():
+    """BodySettings.sizes_m changes the named bodies only (a drive's length moves its ends);
+    names that are no body are ignored, and the checked pairs stay the same."""
+    from synth_cli.bodies import BodySettings
+    chain = examples.scara_rrpr().chain()
+    nominal = BodySettings(link_radius_m=0.02, drive_radius_m=0.03, drive_length_m=0.1)
+    sized = dataclasses.replace(nominal, sizes_m=(("link2", 0.04, 0.0), ("drive3", 0.05, 0.2),
+                                                  ("nothing", 1.0, 0.0)))
+    a, b = RobotBodies(chain, nominal), RobotBodies(chain, sized)
+    assert a.names == b.names and a.self_pairs == b.self_pairs
+    for x, y in zip(a.bodies, b.bodies):
+        if y.name == "link2":
+            assert (y.radius_m, y.length_m) == (0.04, 0.0)
+        elif y.name == "drive3":
+            assert (y.radius_m, y.length_m, y.point_a, y.point_b) == (
+                0.05, 0.2, (0.0, 0.0, -0.1), (0.0, 0.0, 0.1))
+        else:
+            assert x == y

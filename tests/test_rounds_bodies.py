@@ -18,6 +18,7 @@ from synth_cli.task import load_task
 
 coal = pytest.importorskip("coal")
 ROOT = Path(__file__).resolve().parent.parent
+TINY = ROOT / "tests" / "resources" / "tiny_2t1r.yaml"
 
 
 def _coal_clearances(bodies, a, b, radii, step):
@@ -70,24 +71,21 @@ def test_round_two_with_the_selected_radii_clears_where_the_nominal_one_collides
                                    _coal_clearances(bodies, a, b, radii, 1), atol=1e-6)
 
 
-def test_the_pipeline_passes_the_selected_tubes_to_the_next_round(monkeypatch):
-    """run_structure: loop 2 of round k + 1 gets the tube outer radii of round k's selection
-    (here larger than the nominal 8 mm), and the reported design clears by the safety
-    distance with its selected radii on every sample (Coal)."""
+def _spied_run(monkeypatch, name, bodies):
+    """run_structure on the tiny planar task with `bodies`; the sizes loop 2 got per round
+    and (round, best design) of every loop-3 call."""
     import synth_cli.kinematics as kinematics
     import synth_cli.selection as selection
     from synth_cli.pipeline.job import run_structure
     from synth_cli.pipeline.run import JobSpec
-    from synth_cli.results import Status
 
-    path = ROOT / "tests" / "resources" / "tiny_2t1r.yaml"
-    raw = yaml.safe_load(path.read_text())
-    raw["bodies"] = {"link_radius_m": 0.008}
+    raw = yaml.safe_load(TINY.read_text())
+    raw["bodies"] = bodies
     loop2_sizes, loop3_best = [], []
     real_synthesize, real_select = kinematics.synthesize, selection.select_drivetrain
 
     def spy_synthesize(structure, task, *a, **k):
-        loop2_sizes.append(dict((n, r) for n, r, _ in task.bodies.sizes_m))
+        loop2_sizes.append({n: (r, length) for n, r, length in task.bodies.sizes_m})
         return real_synthesize(structure, task, *a, **k)
 
     def spy_select(*a, **k):
@@ -97,30 +95,82 @@ def test_the_pipeline_passes_the_selected_tubes_to_the_next_round(monkeypatch):
 
     monkeypatch.setattr(kinematics, "synthesize", spy_synthesize)
     monkeypatch.setattr(selection, "select_drivetrain", spy_select)
-    result = run_structure(JobSpec(yaml.safe_dump(raw), str(path), "S3RRR1", 3, None))
+    result = run_structure(JobSpec(yaml.safe_dump(raw), str(TINY), name, 3, None))
+    return result, loop2_sizes, loop3_best
+
+
+def _coal_all_pairs(result, settings):
+    """Smallest Coal distance over every sample and stored pair, with the stored sizes."""
+    from synth_cli.results.robot import chain_of
+    from tests.test_bodies_coal import capsule, coal_distance
+    chain, rho = chain_of(result)
+    sized = dataclasses.replace(settings, sizes_m=tuple(
+        (b["name"], b["radius_m"], b["length_m"]) for b in result.bodies))
+    bodies = RobotBodies(chain, sized)
+    assert bodies.names == [b["name"] for b in result.bodies]
+    a, b = bodies.endpoints(*frames_at(build_model(chain), result.q, rho))
+    idx = {n: i for i, n in enumerate(bodies.names)}
+    r = bodies.radii
+    low = np.full(len(result.clearance_pairs), np.inf)
+    for s in range(a.shape[0]):
+        for k, (p, o) in enumerate(result.clearance_pairs):
+            i, j = idx[p], idx[o]
+            low[k] = min(low[k], coal_distance(*capsule(a[s, i], b[s, i], r[i]),
+                                               *capsule(a[s, j], b[s, j], r[j])))
+    return low
+
+
+def test_the_pipeline_passes_the_selected_tubes_to_the_next_round(monkeypatch):
+    """run_structure: loop 2 of round k + 1 gets the tube outer radii of round k's selection
+    (here larger than the nominal 8 mm), and the reported design clears by the safety
+    distance with its selected radii on every sample (Coal)."""
+    from synth_cli.results import Status
+
+    result, loop2_sizes, loop3_best = _spied_run(monkeypatch, "S3RRR1",
+                                                 {"link_radius_m": 0.008})
     assert result.status is Status.OK, result.message
     assert len(loop2_sizes) >= 2 and loop2_sizes[0] == {}  # round 1: nominal
     for k in range(1, len(loop2_sizes)):
         (best,) = [d for r, d in loop3_best if r == k]  # one candidate per round
-        expected = {f"link{link}": od / 2 for link, od, _ in best.tubes}
-        assert loop2_sizes[k] == pytest.approx(expected)
-        assert min(expected.values()) > 0.008
-    # the reported bodies have the selected radii; Coal agrees they clear on every sample
-    task = load_task(path)
+        expected = {f"link{link}": (od / 2, 0.0) for link, od, _ in best.tubes}
+        assert loop2_sizes[k].keys() == expected.keys()
+        for n, size in expected.items():
+            assert loop2_sizes[k][n] == pytest.approx(size)
+        assert min(r for r, _ in expected.values()) > 0.008
     stored = {b["name"]: b["radius_m"] for b in result.bodies}
-    from synth_cli.results.robot import chain_of
-    chain, rho = chain_of(result)
-    bodies = RobotBodies(chain, dataclasses.replace(task.bodies, link_radius_m=0.008))
-    radii = np.array([stored[n] for n in bodies.names])
     tubes = {f"link{i + 1}": od / 2 for i, od in enumerate(result.tubes["outer_diameter_m"])
              if np.isfinite(od)}
     assert tubes and {n: stored[n] for n in tubes} == pytest.approx(tubes)
     assert min(tubes.values()) > 0.008
-    a, b = bodies.endpoints(*frames_at(build_model(chain), result.q, rho))
-    low = _coal_clearances(bodies, a, b, radii, 1)
-    safety = task.environment.safety_distance_m
-    assert low >= safety - 1e-6
-    np.testing.assert_allclose(low, result.clearance_min_m.min(), atol=1e-6)
+    task = load_task(TINY)
+    low = _coal_all_pairs(result, dataclasses.replace(task.bodies, link_radius_m=0.008))
+    assert low.min() >= task.environment.safety_distance_m - 1e-6
+    np.testing.assert_allclose(low, result.clearance_min_m, atol=1e-6)
+
+
+def test_drive_housings_are_the_selected_envelopes(monkeypatch):
+    """With drive bodies, round k + 1 and the final check use the selected drives' housing
+    envelope (larger motor/gear diameter and length, both centred at O_j): the stored drive
+    bodies equal it, and Coal's capsules of those sizes clear on every sample."""
+    from synth_cli.bodies import BodySettings
+    from synth_cli.results import Status
+
+    nominal = {"link_radius_m": 0.01, "drive_radius_m": 0.02, "drive_length_m": 0.04}
+    result, loop2_sizes, loop3_best = _spied_run(monkeypatch, "S3RRP1", nominal)
+    assert result.status is Status.OK, result.message
+    assert len(loop2_sizes) >= 2 and loop2_sizes[0] == {}
+    d = result.drives
+    radius = np.maximum(d["motor_diameter_m"], d["transmission_diameter_m"]) / 2
+    length = np.maximum(d["motor_length_m"], d["transmission_length_m"])
+    stored = {b["name"]: (b["radius_m"], b["length_m"]) for b in result.bodies}
+    for j in range(3):
+        assert stored[f"drive{j + 1}"] == pytest.approx((radius[j], length[j]))
+        assert radius[j] > 0.02  # larger than the nominal housing
+    for k in range(1, len(loop2_sizes)):
+        assert all(f"drive{j + 1}" in loop2_sizes[k] for j in range(3))
+    low = _coal_all_pairs(result, BodySettings(**nominal))
+    assert low.min() >= load_task(TINY).environment.safety_distance_m - 1e-6
+    np.testing.assert_allclose(low, result.clearance_min_m, atol=1e-6)
 
 
 def test_sizes_replace_single_bodies():

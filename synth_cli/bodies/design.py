@@ -170,7 +170,9 @@ def design_bodies(result, stored=None) -> DesignBodies:
     if listing and settings.drive_radius_m > 0:  # drive capsules as stored
         d = next((b for b in result.bodies if b["kind"] == "drive"), None)
         if d is not None:
-            settings = replace(settings, drive_length_m=d["length_m"])
+            settings = replace(settings, drive_length_m=d["length_m"], sizes_m=tuple(
+                (b["name"], b["radius_m"], b["length_m"]) for b in result.bodies
+                if b["kind"] == "drive"))  # each drive's own housing (pipeline/bodies.py)
     robot = RobotBodies(chain, settings, stored.payload_com_m)
     radii = robot.radii.copy()
     tubes = (result.tubes or {}).get("outer_diameter_m")

@@ -126,7 +126,7 @@ def test_the_pipeline_passes_the_selected_tubes_to_the_next_round(monkeypatch):
     distance with its selected radii on every sample (Coal)."""
     from synth_cli.results import Status
 
-    result, loop2_sizes, loop3_best = _spied_run(monkeypatch, "S3RRR1",
+    result, loop2_sizes, loop3_best = _spied_run(monkeypatch, "S3RRP1",
                                                  {"link_radius_m": 0.008})
     assert result.status is Status.OK, result.message
     assert len(loop2_sizes) >= 2 and loop2_sizes[0] == {}  # round 1: nominal

@@ -8,7 +8,8 @@ Case as in loop3.py (lwr, N_T = 1000, 3 kg payload, 2000 random designs, stress 
 1 thread). Rates are designs/s from the thread's CPU time (best of the repeats, interleaved);
 "extra" is the accuracy model's cost per 64-design block over the rate without it. The old
 `worst` is taken from `git show REV:synth_cli/stiffness/model.py` (it may use only numpy and
-`twist_from`, true for 70214e0).
+`twist_from`, true for 70214e0); this tree's `worst` runs twice, on numpy (fused=False) and
+with the compiled gear pass (fused=True, `stiffness/fused.py`).
 """
 
 from __future__ import annotations
@@ -48,7 +49,10 @@ def main():
     ap.add_argument("--rev", default="70214e0")
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
-    variants = {args.rev: old_worst(args.rev), "this tree": model.ToolDeflection.worst}
+    this = model.ToolDeflection.worst
+    variants = {args.rev: old_worst(args.rev),
+                "this tree, numpy": lambda *a, **k: this(*a, fused=False, **k),
+                "this tree, fused kernel": lambda *a, **k: this(*a, fused=True, **k)}
     chain = reference_chain("lwr")
     t, q, qd, qdd = trajectory(chain.n, 1000)
     stack = regressor_stack(chain, chain.rho_vector(), q, qd, qdd, [0, 0, -9.81], t)
@@ -68,7 +72,7 @@ def main():
             for label, pr in cases.items():
                 key = (name, label)
                 best[key] = max(best.get(key, 0), rate(pr, X, 1, cpu=True)[1])
-    model.ToolDeflection.worst = variants["this tree"]
+    model.ToolDeflection.worst = this
     print(f"load average {load0:.1f} before, {os.getloadavg()[0]:.1f} after; best of "
           f"{args.repeats}, thread CPU time; off: {best['off']:,.0f} designs/s")
     print("| worst() of | accuracy | designs/s | on / off | extra per 64 designs |")

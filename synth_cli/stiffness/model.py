@@ -22,6 +22,8 @@ import numpy as np
 from .beam import distributed_bases, root_shift, tip_bases, tip_compliance
 from .curve import (curve_coefficients, gear_tangent_stiffness, twist_bounds, twist_from,
                     twist_into)
+from .fused import gear_pass as fused_gear_pass
+from .fused import kernel as fused_kernel
 from .kinematics import trajectory_kinematics
 
 
@@ -171,7 +173,7 @@ class ToolDeflection:
         return Deflection(gear, link, gear_pl, link_pl, tau)
 
     def worst(self, c, curves, inv_ea, inv_ei, payload: bool = False, block: int = 128,
-              torques=None, sub: int = 32):
+              torques=None, sub: int = 32, fused: bool | None = None):
         """max over samples of |dx_total| and (payload=True) of |dx_payload|, (P,) each: the
         same arithmetic as `evaluate`, sample block by sample block so the working arrays stay
         in cache (the loop-3 path). torques: optional (rows (n, R, P), row_of (N, n), row_sign
@@ -184,12 +186,21 @@ class ToolDeflection:
         (measured fastest: the curve's operands stay in L2). Bit-identical to the plain form:
         the gear curve is odd and a sign flip is exact in every operation, so
         phi(s x) = s phi(x) and J (s phi(x)) = (J s) phi(x); the gathered rows x go through
-        the curve unsigned and the signs ride on J and on the payload torques (`_signed`)."""
+        the curve unsigned and the signs ride on J and on the payload torques (`_signed`).
+
+        fused: the gear part, J(t) products and maxima in one compiled pass (`fused`; None:
+        when the kernel is available), else numpy."""
         n_t, n = self.n_samples, self.n
         p = c.shape[1]
         dt = self.dtype
         cd = np.asarray(c, dtype=dt)
         block = max(1, min(block, n_t))
+        fn = fused_kernel() if fused is None or fused else None
+        if fused and fn is None:
+            raise RuntimeError("the tool-deflection kernel is not available")
+        if fn is not None:
+            return self._worst_fused(fn[dt], cd, curves, inv_ea, inv_ei, payload, block,
+                                     torques)
         sub = max(1, min(sub, block))
         bounds = twist_bounds(self._coefficients(curves), (sub, n, p))
         rhs = self._link_rhs(cd, inv_ea, inv_ei)
@@ -244,6 +255,49 @@ class ToolDeflection:
             np.maximum(best, np.einsum("tap,tap->tp", dx, dx).max(axis=0), out=best)
             if payload:
                 np.maximum(best_pl, np.einsum("tap,tap->tp", pl, pl).max(axis=0), out=best_pl)
+        out = np.sqrt(best.astype(np.float64))
+        return (out, np.sqrt(best_pl.astype(np.float64))) if payload else (out, None)
+
+    def _worst_fused(self, fn, cd, curves, inv_ea, inv_ei, payload, block, torques):
+        """`worst` with the gear part in the compiled kernel (`fused.gear_pass`); the products
+        as in the numpy path (same blocks, so the same sums)."""
+        n_t, n, p, dt = self.n_samples, self.n, cd.shape[1], self.dtype
+        coef = np.ascontiguousarray(np.concatenate(self._coefficients(curves)), dtype=dt)
+        rhs = self._link_rhs(cd, inv_ea, inv_ei)
+        q_all = self.q_link_all
+        payload = payload and self.tau_payload is not None
+        if payload and self.tubes:
+            s_pl = np.concatenate([inv_ea, inv_ei], 0).astype(dt)
+        if torques is None:
+            phi = self.phi_c.reshape(n_t, n, self.n_cc)
+            jv_all, tp_all = self.jv, self.tau_payload
+            x_b = np.empty((block * n, p), dt)
+            local = np.arange(block * n, dtype=np.int64).reshape(block, n)
+        else:
+            rows, row_of, row_sign = torques
+            rows = np.ascontiguousarray(rows.reshape(-1, p), dtype=dt)
+            jv_all, tp_all, flat = self._signed(row_of, row_sign, rows.shape[0] // n)
+        jv_all = np.ascontiguousarray(jv_all, dtype=dt)
+        tp_all = np.ascontiguousarray(tp_all, dtype=dt) if payload else None
+        dx_b, pl_b = np.empty((block, 3, p), dt), np.zeros((block, 3, p), dt)
+        work = np.empty(6 * p, dt)
+        best = np.zeros(p, dtype=dt)
+        best_pl = np.zeros(p, dtype=dt) if payload else None
+        for a in range(0, n_t, block):
+            b = min(a + block, n_t)
+            k = b - a
+            dx, pl = dx_b[:k], pl_b[:k]
+            if torques is None:
+                x = np.matmul(phi[a:b].reshape(-1, self.n_cc), cd, out=x_b[:k * n])
+                idx = local[:k]
+            else:
+                x, idx = rows, flat[a:b]
+            np.matmul(q_all[a:b].reshape(3 * k, -1), rhs, out=dx.reshape(3 * k, p))
+            if payload and self.tubes:
+                np.matmul(self.q_payload_t[a:b].reshape(-1, s_pl.shape[0]), s_pl,
+                          out=pl.reshape(3 * k, p))
+            fused_gear_pass(fn, x, idx, jv_all[a:b], tp_all[a:b] if payload else None, coef,
+                            dx, pl if payload else None, best, best_pl, work)
         out = np.sqrt(best.astype(np.float64))
         return (out, np.sqrt(best_pl.astype(np.float64))) if payload else (out, None)
 

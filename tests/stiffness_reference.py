@@ -122,8 +122,6 @@ def _place(pin, inertia, frame):
 def reference_of(problem, chain, rho, x, q, gravity, segments=12):
     """`deflected_tool` for design x (genome) of a loop-3 DesignProblem (with accuracy) at q:
     its links split into the tube and everything else, its gear curves and tube sections."""
-    from synth_cli.selection.accuracy import tube_columns_of
-
     sp = problem.space
     X = np.asarray(x)[None]
     tubes = sp.tube_properties(X)
@@ -134,7 +132,7 @@ def reference_of(problem, chain, rho, x, q, gravity, segments=12):
     tube_info = {}
     mat = sp.catalogs.tubes.material(problem.settings.material)
     for m, i in enumerate(sp.tube_links):
-        cols = list(tube_columns_of(sp, m))
+        cols = list(sp.tube_quantity_columns(m))
         link_delta[i] -= sp.A[10 * i:10 * i + 10, cols] @ c[cols]
         tube_info[i] = (sp.tube_rot[m], sp.geometry.tube_length(i), tubes["mass"][m, 0],
                         tubes["R"][m, 0], tubes["r"][m, 0])

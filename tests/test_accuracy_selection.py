@@ -113,3 +113,27 @@ def test_good_accuracy_section_and_objective_load(tmp_path, capsys):
     t = load_task(target)
     assert t.accuracy.max_deviation_m == 1e-3 and t.accuracy.max_payload_deviation_m is None
     assert load_task(TASK).accuracy is None
+
+
+def test_tube_quantity_columns_name_each_tubes_pair_of_c(case):
+    """`DesignSpace.tube_quantity_columns(m)` are the rows of c holding tube m's mass and
+    m (R^2 + r^2), and the columns of A that put exactly that tube's mass on its link."""
+    stack, cat = case
+    sp = design_problem(stack, cat, Payload(2.0), BASE).space
+    assert len(sp.tube_links) >= 2
+    X = np.random.default_rng(3).integers(0, sp.upper, size=(6, sp.n_genes))
+    tubes = sp.tube_properties(X)
+    c = sp.quantities(X, tubes=tubes)
+    seen = set()
+    for m, i in enumerate(sp.tube_links):
+        a, b = sp.tube_quantity_columns(m)
+        seen |= {a, b}
+        np.testing.assert_array_equal(c[a], tubes["mass"][m])
+        np.testing.assert_allclose(c[b], tubes["mass"][m] * (tubes["R"][m] ** 2
+                                                             + tubes["r"][m] ** 2))
+        rows = np.flatnonzero(np.any(sp.A[:, [a, b]] != 0, axis=1))
+        assert set(rows // 10) == {i}                      # only link i's parameters
+        assert sp.A[10 * i + 9, a] == 1.0                  # the mass entry of delta_i
+    assert len(seen) == 2 * len(sp.tube_links)
+    with pytest.raises(IndexError):
+        sp.tube_quantity_columns(len(sp.tube_links))

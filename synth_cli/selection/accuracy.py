@@ -40,17 +40,10 @@ def curve_tables(catalogs, types):
     return gears, drives
 
 
-def tube_columns_of(space, m: int) -> tuple[int, int]:
-    """The two columns of c that are tube m's own mass terms (m, m (R^2 + r^2)): the tubes'
-    pairs come last in `DesignSpace.quantities`."""
-    first = space.n_c - 2 * len(space.tube_links) + 2 * m
-    return first, first + 1
-
-
 def tube_loads(space) -> tuple[TubeLoad, ...]:
     out = []
     for m, i in enumerate(space.tube_links):
-        own = tube_columns_of(space, m)
+        own = space.tube_quantity_columns(m)                  # the tube's own mass terms in c
         out.append(TubeLoad(i, space.tube_rot[m], space.geometry.tube_length(i), own))
     return tuple(out)
 

@@ -59,6 +59,14 @@ class DesignSpace:
     def n_c(self) -> int:
         return self.A.shape[1]
 
+    def tube_quantity_columns(self, m: int) -> tuple[int, int]:
+        """The columns of c (`quantities`) of tube m (the m-th of `tube_links`): its mass and
+        m (R^2 + r^2)."""
+        if not 0 <= m < len(self.tube_links):
+            raise IndexError(f"tube {m} out of range ({len(self.tube_links)} tubes)")
+        first = 3 * (self.n - 1) + 2 * m
+        return first, first + 1
+
     def gene_names(self) -> list[str]:
         names = []
         for j in range(self.n):
@@ -120,7 +128,7 @@ class DesignSpace:
 
     def quantities(self, X, drives=None, tubes=None) -> np.ndarray:
         """c (n_c x P): per drive of joints 2..n (m, s_perp, s_ax), then per tube
-        (m, m (R^2 + r^2))."""
+        (m, m (R^2 + r^2)); `tube_quantity_columns` names a tube's pair."""
         drives = drives or self.drive_properties(X)
         tubes = tubes or self.tube_properties(X)
         s = tubes["mass"] * (tubes["R"] ** 2 + tubes["r"] ** 2)

@@ -73,8 +73,11 @@ def accuracy_rates(stack, cat, payload, base, X, repeats):
             best[label] = max(best[label], wall)
             best_cpu[label] = max(best_cpu[label], cpu)
     load1 = os.getloadavg()
+    from synth_cli.stiffness.fused import kernel
     print("accuracy constraints (stress on, float64, 1 thread, chunk 64; best of %d; load "
-          "average %.1f before, %.1f after):" % (repeats, load0[0], load1[0]))
+          "average %.1f before, %.1f after; gear pass: %s):" % (
+              repeats, load0[0], load1[0],
+              "compiled kernel" if kernel() is not None else "numpy (no compiler)"))
     print("| accuracy | designs/s (wall) | on / off | designs/s (thread CPU time) | on / off |")
     print("|---|---|---|---|---|")
     for label, _ in cases:

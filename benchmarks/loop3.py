@@ -74,9 +74,9 @@ def accuracy_rates(stack, cat, payload, base, X, repeats):
             best_cpu[label] = max(best_cpu[label], cpu)
     load1 = os.getloadavg()
     from synth_cli.stiffness.fused import kernel
-    print("accuracy constraints (stress on, float64, 1 thread, chunk 64; best of %d; load "
+    print("accuracy constraints (stress on, %s, %d thread(s), chunk %d; best of %d; load "
           "average %.1f before, %.1f after; gear pass: %s):" % (
-              repeats, load0[0], load1[0],
+              base.dtype, base.threads, base.chunk, repeats, load0[0], load1[0],
               "compiled kernel" if kernel() is not None else "numpy (no compiler)"))
     print("| accuracy | designs/s (wall) | on / off | designs/s (thread CPU time) | on / off |")
     print("|---|---|---|---|---|")
@@ -92,6 +92,8 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--accuracy-only", action="store_true",
                     help="only the accuracy on/off comparison")
+    ap.add_argument("--dtype", default="float64", choices=("float64", "float32"),
+                    help="evaluation dtype of the accuracy comparison (the GA runs float32)")
     args = ap.parse_args()
     chain = reference_chain(args.robot)
     t, q, qd, qdd = trajectory(chain.n, args.samples)
@@ -111,7 +113,7 @@ def main():
     rng = np.random.default_rng(0)
     X = rng.integers(0, problem.space.upper, size=(2000, problem.space.n_genes))
     repeats = 2 if args.quick else 5
-    accuracy_rates(stack, cat, payload, base, X, repeats)
+    accuracy_rates(stack, cat, payload, replace(base, dtype=args.dtype), X, repeats)
     if args.accuracy_only:
         return
     print("designs per second (2000 random designs, best of %d):" % repeats)

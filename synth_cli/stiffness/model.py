@@ -203,18 +203,9 @@ class ToolDeflection:
                                      torques)
         sub = max(1, min(sub, block))
         bounds = twist_bounds(self._coefficients(curves), (sub, n, p))
-        rhs = self._link_rhs(cd, inv_ea, inv_ei)
+        rhs, payload, s_pl, phi, rows, jv_all, tp_all, flat = self._pass_inputs(
+            cd, inv_ea, inv_ei, payload, torques)
         q_all = self.q_link_all
-        payload = payload and self.tau_payload is not None
-        if payload and self.tubes:
-            s_pl = np.concatenate([inv_ea, inv_ei], 0).astype(dt)
-        if torques is None:
-            phi = self.phi_c.reshape(n_t, n, self.n_cc)
-            jv_all, tp_all = self.jv, self.tau_payload
-        else:
-            rows, row_of, row_sign = torques
-            rows = rows.reshape(-1, p)
-            jv_all, tp_all, flat = self._signed(row_of, row_sign, rows.shape[0] // n)
         if payload:
             tp_all = tp_all.astype(dt)[:, :, None]
         x_b = np.empty((block, n, p), dt)
@@ -263,20 +254,14 @@ class ToolDeflection:
         as in the numpy path (same blocks, so the same sums)."""
         n_t, n, p, dt = self.n_samples, self.n, cd.shape[1], self.dtype
         coef = np.ascontiguousarray(np.concatenate(self._coefficients(curves)), dtype=dt)
-        rhs = self._link_rhs(cd, inv_ea, inv_ei)
+        rhs, payload, s_pl, phi, rows, jv_all, tp_all, flat = self._pass_inputs(
+            cd, inv_ea, inv_ei, payload, torques)
         q_all = self.q_link_all
-        payload = payload and self.tau_payload is not None
-        if payload and self.tubes:
-            s_pl = np.concatenate([inv_ea, inv_ei], 0).astype(dt)
         if torques is None:
-            phi = self.phi_c.reshape(n_t, n, self.n_cc)
-            jv_all, tp_all = self.jv, self.tau_payload
             x_b = np.empty((block * n, p), dt)
             local = np.arange(block * n, dtype=np.int64).reshape(block, n)
         else:
-            rows, row_of, row_sign = torques
-            rows = np.ascontiguousarray(rows.reshape(-1, p), dtype=dt)
-            jv_all, tp_all, flat = self._signed(row_of, row_sign, rows.shape[0] // n)
+            rows = np.ascontiguousarray(rows, dtype=dt)
         jv_all = np.ascontiguousarray(jv_all, dtype=dt)
         tp_all = np.ascontiguousarray(tp_all, dtype=dt) if payload else None
         dx_b, pl_b = np.empty((block, 3, p), dt), np.zeros((block, 3, p), dt)
@@ -300,6 +285,23 @@ class ToolDeflection:
                             dx, pl if payload else None, best, best_pl, work)
         out = np.sqrt(best.astype(np.float64))
         return (out, np.sqrt(best_pl.astype(np.float64))) if payload else (out, None)
+
+    def _pass_inputs(self, cd, inv_ea, inv_ei, payload, torques):
+        """What both paths of `worst` start from: (link right-hand side, payload on, payload
+        link compliances or None, phi or None, torque rows or None, J_v, payload torques,
+        flat row index or None); with `torques` the signs ride on J_v and tau_payload."""
+        n_t, n, p = self.n_samples, self.n, cd.shape[1]
+        rhs = self._link_rhs(cd, inv_ea, inv_ei)
+        payload = payload and self.tau_payload is not None
+        s_pl = (np.concatenate([inv_ea, inv_ei], 0).astype(self.dtype)
+                if payload and self.tubes else None)
+        if torques is None:
+            return (rhs, payload, s_pl, self.phi_c.reshape(n_t, n, self.n_cc), None, self.jv,
+                    self.tau_payload, None)
+        rows, row_of, row_sign = torques
+        rows = rows.reshape(-1, p)
+        jv_all, tp_all, flat = self._signed(row_of, row_sign, rows.shape[0] // n)
+        return rhs, payload, s_pl, None, rows, jv_all, tp_all, flat
 
     def _signed(self, row_of, row_sign, n_rows):
         """(J_v row_sign, row_sign tau_payload, flat row index j R + row_of) for one

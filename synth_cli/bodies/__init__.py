@@ -2,7 +2,7 @@
 results, the plots and the URDF export use this package)."""
 
 from .robot import (Body, BodyKind, Clearances, RadiusBudget, RobotBodies, frames_at,
-                    place_points, radius_budgets, rest_origin, with_radii)
+                    place_points, radius_budgets, rest_origin)
 from .shapes import (BodySettings, Environment, InstallationSpace, Obstacle, ShapeKind,
                      SpaceKind)
 from .design import DesignBodies, DesignBody, StoredSettings, design_bodies, stored_settings
@@ -10,4 +10,4 @@ from .design import DesignBodies, DesignBody, StoredSettings, design_bodies, sto
 __all__ = ["Body", "BodyKind", "BodySettings", "Clearances", "DesignBodies", "DesignBody",
            "Environment", "InstallationSpace", "Obstacle", "RobotBodies", "ShapeKind",
            "SpaceKind", "StoredSettings", "design_bodies", "frames_at", "place_points",
-           "RadiusBudget", "radius_budgets", "rest_origin", "stored_settings", "with_radii"]
+           "RadiusBudget", "radius_budgets", "rest_origin", "stored_settings"]

@@ -271,17 +271,6 @@ def radius_budgets(bodies: RobotBodies, clearances: Clearances,
     return tuple(out)
 
 
-def with_radii(clearances: Clearances, bodies: RobotBodies,
-               radii: dict[str, float]) -> Clearances:
-    """The same clearances with other radii for some bodies (distances between the axes do
-    not depend on the radii)."""
-    old = dict(zip(bodies.names, bodies.radii))
-    new = dict(old, **radii)
-    shift = np.array([old[b] - new[b] + (old[o] - new[o] if o in old else 0.0)
-                      for b, o in clearances.labels])
-    return Clearances(clearances.labels, clearances.values + shift)
-
-
 _FK_MAPS: dict = {}
 
 
@@ -304,4 +293,4 @@ def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
 
 
 __all__ = ["Body", "BodyKind", "Clearances", "RadiusBudget", "RobotBodies", "frames_at",
-           "place_points", "radius_budgets", "rest_origin", "with_radii"]
+           "place_points", "radius_budgets", "rest_origin"]

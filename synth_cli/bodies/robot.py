@@ -252,22 +252,30 @@ class Clearances:
 class RadiusBudget:
     """For one checked pair: the largest radius sum (body's radius plus other's, other None
     for the environment) that keeps the safety distance on every sample of the trajectory:
-    the smallest axis distance over the samples minus the safety distance."""
+    the smallest axis distance over the samples minus the safety distance. against: the
+    pair's other side as `Clearances` labels it (a body, `obstacle <name>`, `floor`,
+    `installation space`); body_/other_length_m: a drive capsule's length (its axis segment)
+    in that measurement, 0 for the other bodies."""
 
     body: str
     other: str | None
     max_radius_sum_m: float
+    against: str = ""
+    body_length_m: float = 0.0
+    other_length_m: float = 0.0
 
 
 def radius_budgets(bodies: RobotBodies, clearances: Clearances,
                    safety_m: float) -> tuple[RadiusBudget, ...]:
     """Budgets of every pair in `clearances` (computed with `bodies.radii`)."""
     radius = dict(zip(bodies.names, bodies.radii))
+    length = {b.name: b.length_m for b in bodies.bodies}
     out = []
     for (body, other), low in zip(clearances.labels, clearances.minimum()):
         partner = other if other in radius else None
         total = radius[body] + (radius[partner] if partner else 0.0)
-        out.append(RadiusBudget(body, partner, float(low + total - safety_m)))
+        out.append(RadiusBudget(body, partner, float(low + total - safety_m), other,
+                                length[body], length[partner] if partner else 0.0))
     return tuple(out)
 
 

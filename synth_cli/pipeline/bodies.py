@@ -37,17 +37,12 @@ def candidate_budgets(task, cand):
 def selected_sizes(task, space, genome) -> tuple[tuple[str, float, float], ...]:
     """(name, radius_m, length_m) of the bodies whose size the selection decides: the tube
     links and, when the task has drive bodies, the drives (length 0 for links)."""
-    from ..selection.parts import design_parts
-
     x = np.asarray([genome])
     big_r = space.tube_properties(x)["R"][:, 0]
     sizes = [(f"link{i + 1}", float(r), 0.0) for i, r in zip(space.tube_links, big_r)]
     if task.bodies.drive_radius_m > 0:
-        d = design_parts(space, genome, 0.0)["drives"]
-        for j in range(space.n):
-            sizes.append((f"drive{j + 1}",
-                          max(d["motor_diameter_m"][j], d["transmission_diameter_m"][j]) / 2,
-                          max(d["motor_length_m"][j], d["transmission_length_m"][j])))
+        radius, length = space.housings(x)
+        sizes += [(f"drive{j + 1}", radius[j, 0], length[j, 0]) for j in range(space.n)]
     return tuple((name, float(r), float(length)) for name, r, length in sizes)
 
 

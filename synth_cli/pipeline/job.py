@@ -265,8 +265,8 @@ def _run(spec) -> StructureResult:
     bodies = final_bodies(task, best.candidate, best.problem.space, best.design.best.genome)
     result.bodies, result.clearance_pairs = bodies["bodies"], tuple(map(tuple, bodies["pairs"]))
     result.clearance_min_m, result.clearance_sample = bodies["min_m"], bodies["sample"]
-    # loop 3's radius rows keep the tubes inside loop 2's clearance; drive housings are not
-    # among them (their round's nominal or selected size is): never report a collision ok
+    # loop 3's radius rows keep the tubes and the drive housings inside loop 2's clearance;
+    # the exact check with the real sizes stays the authority: never report a collision ok
     if not bodies["ok"]:
         (body, other), k, value = bodies["worst"]
         result.status = Status.INFEASIBLE

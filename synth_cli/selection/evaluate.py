@@ -216,7 +216,9 @@ class PopulationEvaluator:
                                         self.dtype)
             g = np.hstack([g, (vm / limit - 1).T])
         if self.radius_limits is not None:
-            g = np.hstack([g, self.radius_limits.constraints(tubes["R"])])
+            lim = self.radius_limits
+            g = np.hstack([g, lim.constraints(tubes["R"], sp.housings(X) if lim.drives
+                                              else None)])
         deflection = None
         if acc is not None:
             g_acc, deflection = acc

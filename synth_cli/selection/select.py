@@ -89,13 +89,13 @@ def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | 
                    extra_delta=None, budgets=None, radii=None) -> DesignProblem:
     """The design space and population evaluator of one candidate; `budgets` (the
     candidate's `bodies.radius_budgets`, with the nominal `radii` by body name) add the
-    clearance rows of selection/clearance.py."""
+    clearance rows of selection/clearance.py (tubes and, with drive bodies, housings)."""
     settings = settings or SelectionSettings()
     payload = _payload(payload)
     geometry = link_geometry(stack.chain, stack.rho)
     space = design_space(stack.chain, geometry, catalogs, payload, settings.material,
                          extra_delta)
-    limits = radius_limits(budgets, radii, space.tube_links) if budgets else None
+    limits = radius_limits(budgets, radii, space.tube_links, space.n) if budgets else None
     return DesignProblem(space, PopulationEvaluator(stack, space, settings, limits), settings)
 
 

@@ -110,6 +110,21 @@ class DesignSpace:
         out["j_reflected"] = out["ratio"] ** 2 * out["j_in"]
         return out
 
+    def housings(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """(radius, length) per joint and design (n x P) of each drive's housing envelope: the
+        motor's and the transmission's housing cylinders (`catalog.housing`), both centred at
+        O_j along z_j, lie in the cylinder of radius max(D_motor, D_trans) / 2 and length
+        max(L_motor, L_trans) (the drive body of `bodies:`, `pipeline.bodies.selected_sizes`)."""
+        X = np.asarray(X)
+        mot, tr = X[:, 0:2 * self.n:2].T, X[:, 1:2 * self.n:2].T
+        m, g, lin = self._tables
+        radius, length = np.empty(mot.shape), np.empty(mot.shape)
+        for j in range(self.n):
+            tab = g if self.types[j] is JointType.R else lin
+            radius[j] = np.maximum(m["diameter"][mot[j]], tab["diameter"][tr[j]]) / 2
+            length[j] = np.maximum(m["length"][mot[j]], tab["length"][tr[j]])
+        return radius, length
+
     def tube_properties(self, X) -> dict[str, np.ndarray]:
         """Per tube and design (n_tubes x P): radii, mass, area, section moduli."""
         X = np.asarray(X)
@@ -150,11 +165,13 @@ class DesignSpace:
 
 
 def _cylinder_moments(parts) -> dict[str, np.ndarray]:
-    """Per part: s_perp = m (3 r^2 + L^2) / 12 and s_ax = m r^2 / 2 of its housing cylinder."""
+    """Per part: its housing cylinder's diameter and length and s_perp = m (3 r^2 + L^2) / 12,
+    s_ax = m r^2 / 2."""
     size = np.array([housing_of(p) for p in parts]).reshape(-1, 2)
     mass = np.array([p.mass_kg for p in parts])
     r2, l2 = (size[:, 0] / 2) ** 2, size[:, 1] ** 2
-    return {"s_perp": mass * (3 * r2 + l2) / 12, "s_ax": mass * r2 / 2}
+    return {"s_perp": mass * (3 * r2 + l2) / 12, "s_ax": mass * r2 / 2,
+            "diameter": size[:, 0], "length": size[:, 1]}
 
 
 def _motor_table(cat: Catalogs) -> dict[str, np.ndarray]:

@@ -71,9 +71,9 @@ def test_round_two_with_the_selected_radii_clears_where_the_nominal_one_collides
                                    _coal_clearances(bodies, a, b, radii, 1), atol=1e-6)
 
 
-def _spied_run(monkeypatch, name, bodies):
-    """run_structure on the tiny planar task with `bodies`; the sizes loop 2 got per round
-    and (round, best design) of every loop-3 call."""
+def _spied_run(monkeypatch, name, bodies, environment=None):
+    """run_structure on the tiny planar task with `bodies` (and `environment`); the sizes
+    loop 2 got per round and (round, best design) of every loop-3 call."""
     import synth_cli.kinematics as kinematics
     import synth_cli.selection as selection
     from synth_cli.pipeline.job import run_structure
@@ -81,6 +81,8 @@ def _spied_run(monkeypatch, name, bodies):
 
     raw = yaml.safe_load(TINY.read_text())
     raw["bodies"] = bodies
+    if environment:
+        raw["environment"] = environment
     loop2_sizes, loop3_best = [], []
     real_synthesize, real_select = kinematics.synthesize, selection.select_drivetrain
 
@@ -99,8 +101,9 @@ def _spied_run(monkeypatch, name, bodies):
     return result, loop2_sizes, loop3_best
 
 
-def _coal_all_pairs(result, settings):
-    """Smallest Coal distance over every sample and stored pair, with the stored sizes."""
+def _coal_all_pairs(result, settings, floor_z_m=None):
+    """Smallest Coal distance over every sample and stored pair (bodies and the floor), with
+    the stored sizes."""
     from synth_cli.results.robot import chain_of
     from tests.test_bodies_coal import capsule, coal_distance
     chain, rho = chain_of(result)
@@ -112,11 +115,13 @@ def _coal_all_pairs(result, settings):
     idx = {n: i for i, n in enumerate(bodies.names)}
     r = bodies.radii
     low = np.full(len(result.clearance_pairs), np.inf)
+    floor = None if floor_z_m is None else (
+        coal.Halfspace(np.array([0.0, 0.0, 1.0]), floor_z_m), coal.Transform3s())
     for s in range(a.shape[0]):
         for k, (p, o) in enumerate(result.clearance_pairs):
-            i, j = idx[p], idx[o]
-            low[k] = min(low[k], coal_distance(*capsule(a[s, i], b[s, i], r[i]),
-                                               *capsule(a[s, j], b[s, j], r[j])))
+            i = idx[p]
+            other = floor if o == "floor" else capsule(a[s, idx[o]], b[s, idx[o]], r[idx[o]])
+            low[k] = min(low[k], coal_distance(*capsule(a[s, i], b[s, i], r[i]), *other))
     return low
 
 
@@ -151,12 +156,15 @@ def test_the_pipeline_passes_the_selected_tubes_to_the_next_round(monkeypatch):
 def test_drive_housings_are_the_selected_envelopes(monkeypatch):
     """With drive bodies, round k + 1 and the final check use the selected drives' housing
     envelope (larger motor/gear diameter and length, both centred at O_j): the stored drive
-    bodies equal it, and Coal's capsules of those sizes clear on every sample."""
+    bodies equal it, and Coal's capsules of those sizes clear on every sample. The floor
+    (80 mm below the motion plane, where the vertical housings of joints 2 and 3 hang) makes
+    loop 3's housing rows active: drive2 ends within 10 mm of the safety distance."""
     from synth_cli.bodies import BodySettings
     from synth_cli.results import Status
 
     nominal = {"link_radius_m": 0.01, "drive_radius_m": 0.02, "drive_length_m": 0.04}
-    result, loop2_sizes, loop3_best = _spied_run(monkeypatch, "S3RRP1", nominal)
+    result, loop2_sizes, loop3_best = _spied_run(monkeypatch, "S3RRP1", nominal,
+                                                 {"floor_z_m": -0.08})
     assert result.status is Status.OK, result.message
     assert len(loop2_sizes) >= 2 and loop2_sizes[0] == {}
     d = result.drives
@@ -168,9 +176,12 @@ def test_drive_housings_are_the_selected_envelopes(monkeypatch):
         assert radius[j] > 0.02  # larger than the nominal housing
     for k in range(1, len(loop2_sizes)):
         assert all(f"drive{j + 1}" in loop2_sizes[k] for j in range(3))
-    low = _coal_all_pairs(result, BodySettings(**nominal))
-    assert low.min() >= load_task(TINY).environment.safety_distance_m - 1e-6
+    low = _coal_all_pairs(result, BodySettings(**nominal), -0.08)
+    safety = load_task(TINY).environment.safety_distance_m
+    assert low.min() >= safety - 1e-6
     np.testing.assert_allclose(low, result.clearance_min_m, atol=1e-6)
+    floor = {p: m for (p, o), m in zip(result.clearance_pairs, low) if o == "floor"}
+    assert "drive1" not in floor and min(floor["drive2"], floor["drive3"]) < safety + 0.01
 
 
 def test_sizes_replace_single_bodies():

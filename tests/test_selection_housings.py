@@ -59,14 +59,17 @@ def case():
     a, b = bodies.endpoints(*frames_at(model, q, rho))
     cl = bodies.clearances(a, b, ENV)
     assert cl.values.min() >= SAFETY  # loop 2's candidate clears with the nominal bodies
-    budgets = radius_budgets(bodies, cl, SAFETY)
+    budgets = radius_budgets(bodies, cl, SAFETY, (a, b), ENV)  # measured by housing length
+    at_one_length = radius_budgets(bodies, cl, SAFETY)          # the fallback rows
     radii = dict(zip(bodies.names, bodies.radii))
     stack = regressor_stack(chain, rho, q, qd, qdd, np.array([0.0, 0.0, -9.81]), t,
                             cache=False)
     settings = SelectionSettings(population=16, generations=5, stress=False)
     problem = design_problem(stack, _catalog(), 0.5, settings, budgets=budgets, radii=radii)
+    fallback = design_problem(stack, _catalog(), 0.5, settings, budgets=at_one_length,
+                              radii=radii)
     return SimpleNamespace(chain=chain, rho=rho, q=q, model=model, budgets=budgets,
-                           radii=radii, problem=problem, labels=cl.labels)
+                           radii=radii, problem=problem, fallback=fallback, labels=cl.labels)
 
 
 def _real(case, genome):
@@ -93,34 +96,58 @@ def test_the_rows_cover_the_housings_against_floor_space_and_obstacles(case):
     assert "clearance:drive1/floor" not in names  # drive 1 is on the base
 
 
-def test_every_accepted_design_clears_with_its_real_sizes(case):
-    """Brute force over every design: all rows <= 0 implies every pair's real clearance
-    >= safety; a row whose housing is no longer than loop 2's capsule is exact."""
+def test_the_rows_are_the_real_clearances(case):
+    """Brute force over every design: each row with a drive is the design's real smallest
+    clearance of its pair (its real sizes, every sample): G = (r_a + r_b) / budget - 1 with
+    budget = that clearance + r_a + r_b - safety; so all rows <= 0 iff every such pair clears."""
     space = case.problem.space
     X = enumerate_designs(space.upper, 0, int(np.prod(space.upper)))
     g, names = _rows(case, case.problem.evaluate(X))
     index = {f"clearance:{b}/{o}": k for k, (b, o) in enumerate(case.labels)}
-    budget = {f"clearance:{b.body}/{b.against}": b.max_radius_sum_m for b in case.budgets}
-    radius, length = space.housings(X)
-    accepted = rejected = exact = 0
+    accepted = rejected = compared = 0
     for p in range(0, len(X), 3):  # every third design (all drive combinations occur)
-        real, _ = _real(case, X[p])
+        real, sizes = _real(case, X[p])
+        size = {name: r for name, r, _ in sizes}
         low = real.min(axis=0)
+        for r, name in enumerate(names):
+            k = index[name]
+            body, other = case.labels[k]
+            if not (body.startswith("drive") or other.startswith("drive")):
+                continue
+            total = sum(size.get(x, case.radii.get(x, 0.0)) for x in (body, other))
+            budget = low[k] + total - SAFETY
+            assert g[p, r] == pytest.approx(total / max(budget, 1e-9) - 1, rel=1e-9,
+                                            abs=1e-9), (name, X[p])
+            compared += 1
+        accepted += bool((g[p] <= 0).all())
+        rejected += bool((g[p] > 0).any() and (low < SAFETY).any())
+        if (g[p] <= 0).all():
+            assert low.min() >= SAFETY - 1e-9, X[p]
+    assert accepted and rejected and compared
+
+
+def test_budgets_at_one_length_are_conservative(case):
+    """Without the measured axis segments a drive row uses the budget at loop 2's length
+    minus the housing's extension beyond it: it never accepts a colliding design, and it is
+    exact where the housing has loop 2's length."""
+    space = case.fallback.space
+    X = enumerate_designs(space.upper, 0, int(np.prod(space.upper)))
+    g, names = _rows(case, case.fallback.evaluate(X))
+    index = {f"clearance:{b}/{o}": k for k, (b, o) in enumerate(case.labels)}
+    budget = {f"clearance:{b.body}/{b.against}": b.max_radius_sum_m for b in case.budgets}
+    _, length = space.housings(X)
+    exact = 0
+    for p in range(0, len(X), 5):
+        low = _real(case, X[p])[0].min(axis=0)
         for r, name in enumerate(names):
             k = index[name]
             if g[p, r] <= 0:
                 assert low[k] >= SAFETY - 1e-9, (name, X[p], low[k])
-            body, other = case.labels[k]
-            drives = [int(s[5:]) - 1 for s in (body, other) if s.startswith("drive")]
-            if drives and all(length[j, p] <= 0.05 + 1e-12 for j in drives) \
-                    and all(length[j, p] >= 0.05 - 1e-12 for j in drives):
-                # predicted clearance = budget - radius sum + safety, exactly
-                predicted = SAFETY - g[p, r] * budget[name]
-                assert low[k] == pytest.approx(predicted, abs=1e-9), (name, X[p])
+            drives = [int(s[5:]) - 1 for s in case.labels[k] if s.startswith("drive")]
+            if drives and all(abs(length[j, p] - 0.05) < 1e-12 for j in drives):
+                assert low[k] == pytest.approx(SAFETY - g[p, r] * budget[name], abs=1e-9)
                 exact += 1
-        accepted += bool((g[p] <= 0).all())
-        rejected += bool((g[p] > 0).any() and (low < SAFETY).any())
-    assert accepted and rejected and exact
+    assert exact
 
 
 def test_without_the_housing_rows_the_optimum_collides(case):

@@ -193,28 +193,44 @@ class RobotBodies:
 
     def _clearances(self, a, b, env, radii) -> "Clearances":
         r = self.radii if radii is None else np.asarray(radii, float)
-        labels, values = [], []
-        for i, k in self.self_pairs:
-            labels.append((self.bodies[i].name, self.bodies[k].name))
-            values.append(distance.segment_segment(a[:, i], b[:, i], a[:, k], b[:, k])
-                          - r[i] - r[k])
-        if env is not None:
-            for ob in env.obstacles:
-                for i, body in enumerate(self.bodies):
-                    labels.append((body.name, f"obstacle {ob.name}"))
-                    values.append(_obstacle(ob, a[:, i], b[:, i]) - r[i])
-            for i in self.moving:
-                name = self.bodies[i].name
-                if env.floor_z_m is not None:
-                    labels.append((name, "floor"))
-                    values.append(distance.segment_floor(a[:, i], b[:, i], env.floor_z_m)
-                                  - r[i])
-                if env.space is not None:
-                    labels.append((name, "installation space"))
-                    values.append(np.minimum(env.space.clearance(a[:, i]),
-                                             env.space.clearance(b[:, i])) - r[i])
+        index = {name: i for i, name in enumerate(self.names)}
+        labels = self.pair_labels(env)
+        values = []
+        for body, other in labels:
+            i, k = index[body], index.get(other)
+            d = self.axis_distance(other, a[:, i], b[:, i], env, *(
+                (a[:, k], b[:, k]) if k is not None else ()))
+            values.append(d - r[i] - (r[k] if k is not None else 0.0))
         s = a.shape[0]
         return Clearances(tuple(labels), np.array(values).T.reshape(s, len(values)))
+
+    def pair_labels(self, env: Environment | None) -> list[tuple[str, str]]:
+        """The checked pairs in `clearances` order: (body, other), other a body name,
+        `obstacle <name>`, `floor` or `installation space`."""
+        names = self.names
+        labels = [(names[i], names[k]) for i, k in self.self_pairs]
+        if env is not None:
+            labels += [(body, f"obstacle {ob.name}") for ob in env.obstacles for body in names]
+            for i in self.moving:
+                if env.floor_z_m is not None:
+                    labels.append((names[i], "floor"))
+                if env.space is not None:
+                    labels.append((names[i], "installation space"))
+        return labels
+
+    @staticmethod
+    def axis_distance(other: str, a, b, env: Environment | None, a2=None, b2=None):
+        """Distance of the axis segment a-b (..., 3) of a body to `other` (a `pair_labels`
+        entry; a body: its axis segment a2-b2), radii not subtracted; for the installation
+        space the distance to its boundary inside it."""
+        if a2 is not None:
+            return distance.segment_segment(a, b, a2, b2)
+        if other == "floor":
+            return distance.segment_floor(a, b, env.floor_z_m)
+        if other == "installation space":
+            return np.minimum(env.space.clearance(a), env.space.clearance(b))
+        name = other.removeprefix("obstacle ")
+        return _obstacle(next(ob for ob in env.obstacles if ob.name == name), a, b)
 
 
 def _obstacle(ob, a, b) -> np.ndarray:
@@ -248,37 +264,6 @@ class Clearances:
         return self.labels[k], int(s), float(self.values[s, k])
 
 
-@dataclass(frozen=True)
-class RadiusBudget:
-    """For one checked pair: the largest radius sum (body's radius plus other's, other None
-    for the environment) that keeps the safety distance on every sample of the trajectory:
-    the smallest axis distance over the samples minus the safety distance. against: the
-    pair's other side as `Clearances` labels it (a body, `obstacle <name>`, `floor`,
-    `installation space`); body_/other_length_m: a drive capsule's length (its axis segment)
-    in that measurement, 0 for the other bodies."""
-
-    body: str
-    other: str | None
-    max_radius_sum_m: float
-    against: str = ""
-    body_length_m: float = 0.0
-    other_length_m: float = 0.0
-
-
-def radius_budgets(bodies: RobotBodies, clearances: Clearances,
-                   safety_m: float) -> tuple[RadiusBudget, ...]:
-    """Budgets of every pair in `clearances` (computed with `bodies.radii`)."""
-    radius = dict(zip(bodies.names, bodies.radii))
-    length = {b.name: b.length_m for b in bodies.bodies}
-    out = []
-    for (body, other), low in zip(clearances.labels, clearances.minimum()):
-        partner = other if other in radius else None
-        total = radius[body] + (radius[partner] if partner else 0.0)
-        out.append(RadiusBudget(body, partner, float(low + total - safety_m), other,
-                                length[body], length[partner] if partner else 0.0))
-    return tuple(out)
-
-
 _FK_MAPS: dict = {}
 
 
@@ -300,5 +285,5 @@ def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
     return fr, ee
 
 
-__all__ = ["Body", "BodyKind", "Clearances", "RadiusBudget", "RobotBodies", "frames_at",
-           "place_points", "radius_budgets", "rest_origin"]
+__all__ = ["Body", "BodyKind", "Clearances", "RobotBodies", "frames_at", "place_points",
+           "rest_origin"]

@@ -26,11 +26,20 @@ def _bodies(task, cand) -> RobotBodies:
 
 def candidate_budgets(task, cand):
     """(budgets, radii by body) of a loop-2 candidate found with `task`'s bodies (the
-    nominal ones, or a round's selected sizes); (None, None) when unchecked."""
+    nominal ones, or a round's selected sizes); (None, None) when unchecked. With drive
+    bodies the budgets carry the candidate's axis segments, so loop 3 measures the drive
+    pairs at every housing length (`synth_cli.bodies.budgets`)."""
     if cand.check.clearances is None:
         return None, None
+    from ..symbolic import build_model
+
     bodies = _bodies(task, cand)
-    budgets = radius_budgets(bodies, cand.check.clearances, task.environment.safety_distance_m)
+    endpoints = None
+    if any(b.kind.value == "drive" for b in bodies.bodies):  # budgets by housing length
+        endpoints = bodies.endpoints(*frames_at(build_model(cand.chain), cand.q,
+                                                cand.rho_vector))
+    budgets = radius_budgets(bodies, cand.check.clearances, task.environment.safety_distance_m,
+                             endpoints, task.environment)
     return budgets, dict(zip(bodies.names, bodies.radii))
 
 

@@ -95,7 +95,9 @@ def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | 
     geometry = link_geometry(stack.chain, stack.rho)
     space = design_space(stack.chain, geometry, catalogs, payload, settings.material,
                          extra_delta)
-    limits = radius_limits(budgets, radii, space.tube_links, space.n) if budgets else None
+    limits = radius_limits(budgets, radii, space.tube_links, space.n,
+                           [space.housing_lengths(j) for j in range(space.n)]) \
+        if budgets else None
     return DesignProblem(space, PopulationEvaluator(stack, space, settings, limits), settings)
 
 

@@ -125,6 +125,12 @@ class DesignSpace:
             length[j] = np.maximum(m["length"][mot[j]], tab["length"][tr[j]])
         return radius, length
 
+    def housing_lengths(self, j: int) -> np.ndarray:
+        """The distinct envelope lengths (`housings`) joint j (0-based) can have, sorted."""
+        m, g, lin = self._tables
+        tab = g if self.types[j] is JointType.R else lin
+        return np.unique(np.maximum(m["length"][:, None], tab["length"][None, :]))
+
     def tube_properties(self, X) -> dict[str, np.ndarray]:
         """Per tube and design (n_tubes x P): radii, mass, area, section moduli."""
         X = np.asarray(X)

@@ -5,10 +5,11 @@ For every checked pair, Coal's distance between the URDF collision parts of the 
 (a capsule is a cylinder and two spheres: the minimum over the parts) equals synth's exact
 clearance within 1e-6 m, on random chains (R and P joints, random MDH parameters) and on the
 stored designs of the example tasks; there, Coal also finds every reported design clear of
-the safety distance on every sample of its trajectory. Exception: a link capsule that runs to
-a prismatic joint's moving carriage changes length with q and is rigid URDF geometry only as
-it is at q = 0 (`DesignBody.rigid`); its pairs are compared at configurations with every
-prismatic joint at 0, and left out elsewhere.
+the safety distance on every sample of its trajectory. A link capsule that runs to a prismatic
+joint's moving carriage changes length with q and is rigid URDF geometry only as it is at
+q = 0 (`DesignBody.rigid`): at other configurations its Coal capsule is built per
+configuration between its two end points placed by Pinocchio's frames of the URDF links that
+carry them (`UrdfBodies.stretched`), so every checked pair has an independent reference.
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ import numpy as np
 import pytest
 
 from chains import random_chain
-from test_bodies_coal import TOL, _random_environment, coal_distance, obstacle_geometry
+from test_bodies_coal import (TOL, _random_environment, capsule, coal_distance,
+                              obstacle_geometry)
 from test_urdf import _result
 from synth_cli.bodies import (BodySettings, RobotBodies, StoredSettings, design_bodies,
                               frames_at, stored_settings)
@@ -56,33 +58,51 @@ class UrdfBodies:
             owner[f"{'base_link' if p.link == 0 else f'link{p.link}'}_{k}"] = p.body
         self.owner = [owner[o.name] for o in self.geom.geometryObjects]
 
-    def at(self, q) -> dict[str, list]:
-        """body name -> [(coal geometry, Transform3s)] of its parts at joint positions q."""
+    def at(self, q, stretched=()) -> dict[str, list]:
+        """body name -> [(coal geometry, Transform3s)] of its parts at joint positions q; the
+        bodies in `stretched` (synth `Body`, radius) as one capsule per configuration
+        (`stretched`)."""
         pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, q)
         out: dict[str, list] = {}
         for name, obj, m in zip(self.owner, self.geom.geometryObjects, self.gdata.oMg):
             out.setdefault(name, []).append(
                 (obj.geometry, coal.Transform3s(m.rotation.copy(), m.translation.copy())))
+        for body, radius in stretched:
+            out[body.name] = [self.stretched(body, radius, q)]
         return out
+
+    def stretched(self, body, radius, q):
+        """(Coal capsule, Transform3s) of synth body `body` at q: between its end points
+        point_a of frame_a and point_b of frame_b, each placed by Pinocchio's forward
+        kinematics of the URDF link of that frame (base_link, link<i>, ee)."""
+        n = self.model.nq
+        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
+        ends = []
+        for frame, point in ((body.frame_a, body.point_a), (body.frame_b, body.point_b)):
+            name = "base_link" if frame == 0 else "ee" if frame == n + 1 else f"link{frame}"
+            m = self.data.oMf[self.model.getFrameId(name)]
+            ends.append(m.rotation @ np.asarray(point, float) + m.translation)
+        return capsule(ends[0], ends[1], radius)
 
 
 def coal_min(parts, other) -> float:
     return min(coal_distance(g1, t1, g2, t2) for g1, t1 in parts for g2, t2 in other)
 
 
-def compare(urdf: UrdfBodies, cl, q, env, safety=None, skip=()) -> dict:
+def compare(urdf: UrdfBodies, cl, q, env, safety=None, stretched=()) -> dict:
     """Coal against synth's clearances `cl` (S, K) at q (S, n); pairs with the installation
-    space or a body in `skip` are not compared (Coal has no inside-of distance). With
-    `safety`, also Coal's distance >= safety - TOL for every compared pair and sample."""
+    space are not compared here (Coal has no inside-of distance: `test_space_*`). The bodies
+    `stretched` ((Body, radius), not rigid on a link) are capsules built per configuration.
+    With `safety`, also Coal's distance >= safety - TOL for every compared pair and sample."""
     obstacles = {f"obstacle {ob.name}": [obstacle_geometry(ob)] for ob in env.obstacles}
     if env.floor_z_m is not None:
         obstacles["floor"] = [(coal.Halfspace(np.array([0.0, 0.0, 1.0]), env.floor_z_m),
                                coal.Transform3s())]
     worst, count = 0.0, 0
     for s in range(q.shape[0]):
-        parts = urdf.at(q[s])
+        parts = urdf.at(q[s], stretched)
         for k, (body, other) in enumerate(cl.labels):
-            if other == "installation space" or body in skip or other in skip:
+            if other == "installation space":
                 continue
             ref = coal_min(parts[body], parts[other] if other in parts else obstacles[other])
             mine = float(cl.values[s, k])
@@ -144,13 +164,46 @@ def test_urdf_collision_geometry_has_synth_distances(seed):
     q = rng.uniform(-1.5, 1.5, (6, chain.n))
     cl = bodies.clearances(q)
     assert any(o in bodies.robot.names for _, o in cl.labels), "self-collision pairs"
-    loose = {b.name for b in bodies.bodies if not b.rigid}
-    got = compare(urdf, cl, q, stored.environment, skip=loose)
-    assert got["count"] > 0
+    got = compare(urdf, cl, q, stored.environment, stretched=stretched_bodies(bodies))
+    assert got["count"] >= 6 * len(cl) - 6 * sum(o == "installation space" for _, o in cl.labels)
     # with every prismatic joint at 0 the capsules to a carriage are rigid geometry too
     q[:, [j.type.value == "P" for j in chain.joints]] = 0.0
     got = compare(urdf, bodies.clearances(q), q, stored.environment)
     assert got["count"] >= 6 * len(cl)
+
+
+def stretched_bodies(bodies) -> tuple:
+    """(synth Body, radius) of the design's checked bodies that are not rigid on a link."""
+    loose = {b.name for b in bodies.checked if not b.rigid}
+    return tuple((body, r) for body, r in zip(bodies.robot.bodies, bodies.radii)
+                 if body.name in loose)
+
+
+def test_stretched_capsules_are_covered():
+    """Some random chains have capsules to a prismatic carriage, and their pairs are compared
+    against the per-configuration Coal capsule away from q = 0 (where the URDF's would be
+    wrong)."""
+    seen = 0
+    for seed in range(8):
+        rng, chain, rho, result, stored = _random_case(seed)
+        bodies = design_bodies(result, stored)
+        stretched = stretched_bodies(bodies)
+        if not stretched:
+            continue
+        urdf = UrdfBodies(to_urdf(result, stored=stored), robot_parts(result, stored))
+        q = rng.uniform(-1.5, 1.5, (3, chain.n))
+        cl = bodies.clearances(q)
+        names = {b.name for b, _ in stretched}
+        sub = [k for k, (b, o) in enumerate(cl.labels) if (b in names or o in names)
+               and o != "installation space"]
+        assert sub
+        part = type(cl)(tuple(cl.labels[k] for k in sub), cl.values[:, sub])
+        got = compare(urdf, part, q, stored.environment, stretched=stretched)
+        assert got["count"] == 3 * len(sub)
+        with pytest.raises(AssertionError):  # the URDF's q = 0 geometry is not the reference
+            compare(urdf, part, q, stored.environment)
+        seen += 1
+    assert seen >= 2
 
 
 def test_pinocchio_compute_distances_agrees():
@@ -244,8 +297,8 @@ def check_reported_designs(path, stride: int = 1) -> dict:
         urdf = UrdfBodies(text, robot_parts(s, reader))
         idx = np.arange(0, len(s.q), stride)
         sub = type(cl)(cl.labels, cl.values[idx])
-        loose = {b.name for b in bodies.bodies if not b.rigid}
-        got = compare(urdf, sub, s.q[idx], stored.environment, safety, skip=loose)
+        got = compare(urdf, sub, s.q[idx], stored.environment, safety,
+                      stretched=stretched_bodies(bodies))
         worst, count, pairs = max(worst, got["worst"]), count + got["count"], pairs + len(cl)
     return {"structures": len(ok), "worst": worst, "count": count, "pairs": pairs}
 

@@ -106,3 +106,23 @@ def test_a_trajectory_through_an_obstacle_is_infeasible_with_a_reason():
     result = synthesize(examples.scara_rrpr(), task, np.random.default_rng(1))
     assert not result.feasible
     assert "obstacle wall" in result.reason and "t = " in result.reason, result.reason
+
+
+def test_ipopt_infeasible_at_the_clearance_rows_names_the_pair(tmp_path):
+    """A ball 15 mm (plus radii) above the first waypoint: every screened start clears the
+    safety distance (10 mm) there, but no design reaches the NLP's 20 mm, so IPOPT ends
+    infeasible from every start; the reason names the pair, the keypoint's time and the
+    clearance of the closest last iterate (by hand: the 20 mm capsule of the last link ends
+    at the tool point, 85 mm below the centre of the 50 mm ball at t = 0: 15 mm)."""
+    import yaml
+    raw = yaml.safe_load((TASKS.parent / "tests" / "resources" / "tiny_2t1r.yaml").read_text())
+    raw["environment"] = {"obstacles": [{"name": "ball", "kind": "sphere", "radius_m": 0.05,
+                                         "position_m": [0.55, 0.05, 0.085]}]}
+    path = tmp_path / "ball.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    task = load_task(path)
+    result = synthesize(examples.planar_rrr(), task, np.random.default_rng(3))
+    assert not result.feasible
+    assert result.reason.startswith("IPOPT found no feasible design"), result.reason
+    assert "obstacle ball at t = 0.000 s (clearance 15.0 mm)" in result.reason, result.reason
+    assert "below the NLP's 20.0 mm" in result.reason, result.reason

@@ -15,6 +15,7 @@ from ..task.schema import Task
 from ..task.trajectory import Trajectory, build_trajectory
 from .activeset import solve_start
 from .ik import BatchKinematics, check_trajectory, trajectory_ik
+from .iterates import clearance_note
 from .nlp import Loop2Problem
 from .nominal import NominalLinks
 from .problems import cached_problem
@@ -84,7 +85,8 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
             f"; no start among {drawn} random designs reached every keypoint inside the "
             f"limits")
         return result(ResultStatus.INFEASIBLE, f"IPOPT found no feasible design from "
-                      f"{len(runs)} starts ({why}){screened}{_collision_note(problem, starts)}",
+                      f"{len(runs)} starts ({why}){screened}{_collision_note(problem, starts)}"
+                      f"{clearance_note(problem, runs)}",
                       records=records)
     # symmetric copies (mirror images, base yaw + 2 pi) share all objective values
     distinct: list[tuple[StartRecord, np.ndarray]] = []

@@ -24,8 +24,10 @@ from chains import random_chain
 from test_bodies_coal import (TOL, _random_environment, capsule, coal_distance,
                               obstacle_geometry)
 from test_urdf import _result
-from synth_cli.bodies import (BodySettings, RobotBodies, StoredSettings, design_bodies,
-                              frames_at, stored_settings)
+from synth_cli.bodies import (BodySettings, Environment, InstallationSpace, RobotBodies,
+                              SpaceKind, StoredSettings, design_bodies, frames_at,
+                              stored_settings)
+from synth_cli.chain import rot_rpy
 from synth_cli.bodies.design import carried_bodies
 from synth_cli.export.bodies import robot_parts
 from synth_cli.export.urdf import joint_limits_of, to_urdf
@@ -89,11 +91,48 @@ def coal_min(parts, other) -> float:
     return min(coal_distance(g1, t1, g2, t2) for g1, t1 in parts for g2, t2 in other)
 
 
+def _axis(parts):
+    """(a, b, radius) of a body's capsule from its Coal parts: a Coal capsule, or the centres
+    of its end spheres (a sphere alone: a == b)."""
+    for g, t in parts:
+        if isinstance(g, coal.Capsule):
+            z = t.getRotation()[:, 2] * g.halfLength
+            return t.getTranslation() - z, t.getTranslation() + z, g.radius
+    balls = [(t.getTranslation(), g.radius) for g, t in parts if isinstance(g, coal.Sphere)]
+    return balls[0][0], balls[-1][0], balls[0][1]
+
+
+def space_reference(parts, space) -> float:
+    """The clearance of a body (its Coal parts) to the boundary of the installation space it
+    should lie in, independently of synth's code: a box by Coal's distance to its six outer
+    half-spaces (min over the parts: their union is the capsule); the vertical cylinder's top
+    and bottom by Coal half-spaces, its wall by 2001 points on the capsule's axis."""
+    if space.kind is SpaceKind.BOX:
+        rot = rot_rpy(0.0, 0.0, space.yaw_rad)
+        c, h = np.asarray(space.position_m, float), np.asarray(space.size_m, float) / 2
+        out = []
+        for axis in range(3):
+            for sign in (1.0, -1.0):
+                n = sign * rot[:, axis]
+                hs = coal.Halfspace(-n, -(float(n @ c) + h[axis]))  # solid beyond the face
+                out += [coal_distance(g, t, hs, coal.Transform3s()) for g, t in parts]
+        return min(out)
+    lo, hi = space.z_range_m
+    caps = [coal.Halfspace(np.array([0.0, 0.0, -1.0]), -hi),
+            coal.Halfspace(np.array([0.0, 0.0, 1.0]), lo)]
+    ends = min(coal_distance(g, t, hs, coal.Transform3s()) for hs in caps for g, t in parts)
+    a, b, r = _axis(parts)
+    pts = a + np.linspace(0.0, 1.0, 2001)[:, None] * (b - a)
+    wall = space.radius_m - np.hypot(pts[:, 0] - space.position_m[0],
+                                     pts[:, 1] - space.position_m[1]).max() - r
+    return min(ends, wall)
+
+
 def compare(urdf: UrdfBodies, cl, q, env, safety=None, stretched=()) -> dict:
-    """Coal against synth's clearances `cl` (S, K) at q (S, n); pairs with the installation
-    space are not compared here (Coal has no inside-of distance: `test_space_*`). The bodies
-    `stretched` ((Body, radius), not rigid on a link) are capsules built per configuration.
-    With `safety`, also Coal's distance >= safety - TOL for every compared pair and sample."""
+    """Coal against synth's clearances `cl` (S, K) at q (S, n) (the installation space:
+    `space_reference`, its wall sampled: within 1e-6 m). The bodies `stretched` ((Body,
+    radius), not rigid on a link) are capsules built per configuration. With `safety`, also
+    Coal's distance >= safety - TOL for every compared pair and sample."""
     obstacles = {f"obstacle {ob.name}": [obstacle_geometry(ob)] for ob in env.obstacles}
     if env.floor_z_m is not None:
         obstacles["floor"] = [(coal.Halfspace(np.array([0.0, 0.0, 1.0]), env.floor_z_m),
@@ -103,10 +142,12 @@ def compare(urdf: UrdfBodies, cl, q, env, safety=None, stretched=()) -> dict:
         parts = urdf.at(q[s], stretched)
         for k, (body, other) in enumerate(cl.labels):
             if other == "installation space":
-                continue
-            ref = coal_min(parts[body], parts[other] if other in parts else obstacles[other])
+                ref = space_reference(parts[body], env.space)
+            else:
+                ref = coal_min(parts[body], parts[other] if other in parts
+                               else obstacles[other])
             mine = float(cl.values[s, k])
-            if ref > TOL or other == "floor":
+            if ref > TOL or other in ("floor", "installation space"):
                 assert mine == pytest.approx(ref, abs=TOL), (body, other, s, mine, ref)
                 worst = max(worst, abs(mine - ref))
             else:  # touching or penetrating: the same verdict
@@ -165,7 +206,7 @@ def test_urdf_collision_geometry_has_synth_distances(seed):
     cl = bodies.clearances(q)
     assert any(o in bodies.robot.names for _, o in cl.labels), "self-collision pairs"
     got = compare(urdf, cl, q, stored.environment, stretched=stretched_bodies(bodies))
-    assert got["count"] >= 6 * len(cl) - 6 * sum(o == "installation space" for _, o in cl.labels)
+    assert got["count"] >= 6 * len(cl)
     # with every prismatic joint at 0 the capsules to a carriage are rigid geometry too
     q[:, [j.type.value == "P" for j in chain.joints]] = 0.0
     got = compare(urdf, bodies.clearances(q), q, stored.environment)
@@ -194,8 +235,7 @@ def test_stretched_capsules_are_covered():
         q = rng.uniform(-1.5, 1.5, (3, chain.n))
         cl = bodies.clearances(q)
         names = {b.name for b, _ in stretched}
-        sub = [k for k, (b, o) in enumerate(cl.labels) if (b in names or o in names)
-               and o != "installation space"]
+        sub = [k for k, (b, o) in enumerate(cl.labels) if b in names or o in names]
         assert sub
         part = type(cl)(tuple(cl.labels[k] for k in sub), cl.values[:, sub])
         got = compare(urdf, part, q, stored.environment, stretched=stretched)
@@ -285,7 +325,7 @@ def check_reported_designs(path, stride: int = 1) -> dict:
     safety = stored.environment.safety_distance_m
     ok = [n for n, st, _ in reader.ranking if st == Status.OK.value]
     assert ok, f"{path}: no ok structure"
-    worst, count, pairs = 0.0, 0, 0
+    worst, count, pairs, space = 0.0, 0, 0, 0
     for name in ok:
         s = reader.structure(name)
         bodies = design_bodies(s, reader)
@@ -300,7 +340,9 @@ def check_reported_designs(path, stride: int = 1) -> dict:
         got = compare(urdf, sub, s.q[idx], stored.environment, safety,
                       stretched=stretched_bodies(bodies))
         worst, count, pairs = max(worst, got["worst"]), count + got["count"], pairs + len(cl)
-    return {"structures": len(ok), "worst": worst, "count": count, "pairs": pairs}
+        space += sum(o == "installation space" for _, o in cl.labels)
+    return {"structures": len(ok), "worst": worst, "count": count, "pairs": pairs,
+            "space": space}
 
 
 @pytest.mark.parametrize("task", ["planar_pick_place", "scara_pick_place"])
@@ -319,6 +361,34 @@ def test_reported_designs_in_the_cell_are_clear_in_coal(cell_results):
     """The 3T1R cell (obstacle, table floor, installation space): a sample of structures."""
     got = check_reported_designs(cell_results)
     assert got["pairs"] > 0, got
+    assert got["space"] > 0, got  # the vertical cylinder, against an independent reference
+
+
+@pytest.mark.parametrize("space", [
+    InstallationSpace(SpaceKind.BOX, (0.15, 0.05, 0.3), (1.3, 1.1, 0.8), yaw_rad=0.3),
+    InstallationSpace(SpaceKind.CYLINDER, (0.1, -0.05, 0.0), radius_m=0.72,
+                      z_range_m=(-1.0, 2.0))])  # tall: its wall is what binds
+def test_other_spaces_around_the_cell_designs_equal_coal(cell_results, space):
+    """The cell's stored designs against installation spaces that are not the task's (its
+    own binds at the top and bottom): a yawed box, where synth's clearance to the boundary
+    equals Coal's distance to the six outer half-spaces, and a vertical cylinder whose wall
+    binds (2001 sampled axis points)."""
+    reader = ResultsReader(cell_results)
+    stored = stored_settings(reader)
+    env = Environment(space=space, safety_distance_m=stored.environment.safety_distance_m)
+    count = inside = 0
+    for name in [n for n, st, _ in reader.ranking if st == Status.OK.value]:
+        s = reader.structure(name)
+        bodies = design_bodies(s, reader)
+        idx = np.arange(0, len(s.q), 25)
+        cl = bodies.clearances(s.q[idx], env)
+        cols = [k for k, (_, o) in enumerate(cl.labels) if o == "installation space"]
+        cl = type(cl)(tuple(cl.labels[k] for k in cols), cl.values[:, cols])
+        urdf = UrdfBodies(to_urdf(s, None, reader), robot_parts(s, reader))
+        got = compare(urdf, cl, s.q[idx], env, stretched=stretched_bodies(bodies))
+        count += got["count"]
+        inside += int((cl.values > TOL).sum())
+    assert count and inside > count // 2, (count, inside)
 
 
 @pytest.mark.slow

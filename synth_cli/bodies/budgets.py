@@ -13,7 +13,7 @@ may come closer, a shorter one never does).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,6 +30,7 @@ class PairGeometry:
     b: np.ndarray
     environment: Environment | None
     safety_m: float
+    _memo: dict = field(default_factory=dict, repr=False)  # loop 3 asks up to 3 times
 
     def budgets_at(self, body: str, other: str, lengths=(0.0,), other_lengths=(0.0,)
                    ) -> np.ndarray:
@@ -37,17 +38,24 @@ class PairGeometry:
         `Clearances` label) with the drive body `body` at each of `lengths` and the drive
         body `other` at each of `other_lengths` (a side that is no drive: as measured, one
         entry)."""
+        lengths, other_lengths = (np.asarray(x, float) for x in (lengths, other_lengths))
+        key = (body, other, lengths.tobytes(), other_lengths.tobytes())
+        if key not in self._memo:
+            self._memo[key] = self._budgets_at(body, other, lengths, other_lengths)
+        return self._memo[key]
+
+    def _budgets_at(self, body, other, lengths, other_lengths):
         names = self.bodies.names
         a1, b1 = self._segments(names.index(body), lengths)     # (La, S, 3)
         partner = names.index(other) if other in names else None
         if partner is not None:
             a2, b2 = self._segments(partner, other_lengths)     # (Lb, S, 3)
+        if partner is None:  # the environment: every length at once
+            d = self.bodies.axis_distance(other, a1, b1, self.environment)
+            return d.min(axis=-1)[:, None] - self.safety_m
         out = np.empty((len(a1), len(other_lengths)))
         for k in range(len(a1)):  # one length of `body` at a time (memory: Lb x S)
-            if partner is not None:
-                d = self.bodies.axis_distance(other, a1[k], b1[k], self.environment, a2, b2)
-            else:
-                d = self.bodies.axis_distance(other, a1[k], b1[k], self.environment)[None]
+            d = self.bodies.axis_distance(other, a1[k], b1[k], self.environment, a2, b2)
             out[k] = d.min(axis=-1)
         return out - self.safety_m
 

@@ -130,6 +130,9 @@ def test_refuses_to_overwrite_and_other_seed_differs(reference, tmp_path, capsys
     assert digest(target) != digest(reference)
 
 
+HELD_S = 540.0  # how long a test waits for a held run's first structure (the hold: 600 s)
+
+
 def _wait_for(predicate, timeout_s=120.0):
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
@@ -172,9 +175,13 @@ def test_sigint_stops_cleanly_and_says_how_to_resume(reference, tmp_path):
            "--no-progress", "--cache", str(tmp_path / "cache")]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "SYNTH_TEST_HOLD": str(hold)})
-    assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) or proc.poll() is not None)
+    # held: the first structure's shard and the results file are written (under load the
+    # first structure can take minutes; the hold lasts up to 10)
+    assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) and out.exists()
+                     or proc.poll() is not None, HELD_S)
+    assert proc.poll() is None, proc.communicate()
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=300)
     assert proc.returncode == 130 and "Traceback" not in err, err
     assert "--resume" in err and "after 1 of 3 structures" in err
     r = ResultsReader(out)

@@ -16,7 +16,7 @@ from synth_cli.cli.main import main
 from synth_cli.errors import ConfigError
 from synth_cli.results import ResultsReader, Status, StructureResult
 from synth_cli.results.lock import OutputLock
-from test_pipeline import NAMES, SYNTH, TASK, _wait_for, _worker_pids, digest, run
+from test_pipeline import HELD_S, NAMES, SYNTH, TASK, _wait_for, _worker_pids, digest, run
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +45,7 @@ def start_held(tmp_path, out, workers=1):
                             env={**os.environ, "SYNTH_TEST_HOLD": str(hold)})
     parts = out.with_name(out.name + ".parts")
     assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) and out.exists()
-                     or proc.poll() is not None)
+                     or proc.poll() is not None, HELD_S)
     assert proc.poll() is None, proc.communicate()
     return proc, cmd, hold
 
@@ -97,7 +97,7 @@ def test_stop_signal_keeps_results_and_resume_completes(reference, tmp_path, sig
     pool = _worker_pids(proc.pid)
     assert len(pool) == (workers if workers > 1 else 0)
     proc.send_signal(sig)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=300)
     assert proc.returncode == 128 + sig, err
     assert "Traceback" not in err and "--resume" in err and signal.Signals(sig).name in err
     assert all(_gone(p) for p in pool), "a pool worker outlived the run"

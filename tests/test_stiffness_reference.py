@@ -47,8 +47,10 @@ def _stiff_designs(problem, rng, count):
     return X
 
 
-@pytest.mark.parametrize("seed", [0, 1] + [pytest.param(s, marks=pytest.mark.slow)
-                                         for s in (2, 3, 4)])
+# seed 1 (three designs, ~7 s) is the default suite's Pinocchio spring check; seed 0 (one
+# larger chain, 30-45 s) and 2-4 are slow
+@pytest.mark.parametrize("seed", [1] + [pytest.param(s, marks=pytest.mark.slow)
+                                      for s in (0, 2, 3, 4)])
 def test_tool_deviation_equals_pinocchio_springs(seed, cat):
     rng = np.random.default_rng(100 + seed)
     chain, rho = random_chain(rng, int(rng.integers(2, 6)))

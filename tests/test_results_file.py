@@ -95,3 +95,54 @@ def test_not_a_results_file(tmp_path):
     garbage.write_text("not hdf5")
     with pytest.raises(CacheError):
         ResultsReader(garbage)
+
+
+def _contents(path):
+    """Everything a reader sees in a results file (attributes, ranking, every structure)."""
+    r = ResultsReader(path)
+    out = {"attrs": {k: (list(v) if isinstance(v, np.ndarray) else v)
+                     for k, v in r.attrs.items()}, "ranking": r.ranking, "task": r.task_text}
+    for name in sorted(n for n, _, _ in r.ranking):
+        s = r.structure(name)
+        out[name] = (s.status, s.message, s.objective, s.motor, s.timings_s,
+                     None if s.q is None else s.q.tobytes(), s.margins["peak_torque"].tobytes()
+                     if s.margins else None)
+    with h5py.File(path, "r") as f:
+        out["groups"] = sorted(f.keys()), sorted(f["structures"].keys())
+    return out
+
+
+def test_incremental_file_matches_a_file_written_from_scratch(tmp_path):
+    """During a run the file on disk is updated from an in-memory file that serializes each
+    structure once; after every update it must read exactly like a file rebuilt from all
+    results (the pre-snapshot writer), here with a result replaced and a resumed start."""
+    path, scratch = tmp_path / "r.h5", tmp_path / "s.h5"
+    w = ResultsWriter(path, _header(names=("A", "B", "C", "D")), min_rebuild_interval_s=0.0)
+    for r in (_result("B", 2.0), _result("A", 3.0),
+              StructureResult("C", Status.INFEASIBLE, message="loop 2: no start")):
+        w.add(r)  # the first add updates the file (later ones are throttled by its cost)
+        assert w._snapshot is not None  # the update went through the snapshot
+        w._update()
+        write_atomically_scratch(w, scratch)
+        assert _contents(path) == _contents(scratch)
+    w.add(_result("A", 1.0))  # a structure written again replaces its group
+    w._update()
+    write_atomically_scratch(w, scratch)
+    assert _contents(path) == _contents(scratch) and ResultsReader(path).names[0] == "A"
+    assert not ResultsReader(path).attrs["complete"]
+    resumed = ResultsWriter(path, _header(names=("A", "B", "C", "D")), resume=True,
+                            min_rebuild_interval_s=0.0)
+    assert resumed.done() == {"A", "B", "C"}
+    resumed.add(_result("D", 0.5))
+    resumed._update()
+    write_atomically_scratch(resumed, scratch)
+    assert _contents(path) == _contents(scratch)
+    resumed.finalize()
+    assert resumed._snapshot is None and ResultsReader(path).attrs["complete"]
+    assert ResultsReader(path).names == ["D", "A", "B", "C"]
+
+
+def write_atomically_scratch(writer, target):
+    from synth_cli.results.writer import write_atomically
+
+    write_atomically(target, lambda buffer: writer._write_file(buffer, False))

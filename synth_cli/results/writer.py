@@ -6,6 +6,11 @@ header and all shards into a temporary file that replaces it atomically, so the 
 always a complete, readable HDF5 file; it lags behind the shards by at most a few seconds
 during a run (rebuilds are throttled) and is final when the run ends, after which the shard
 folder is removed. `--resume` reads both and skips every finished structure.
+
+During a run the file is kept open in memory (`_Snapshot`): a rebuild adds only the structures
+that finished since the last one and rewrites the ranking, then the whole file's bytes replace
+the file on disk (a run no longer serializes every structure again at every rebuild). The final
+file, and the file left by an interrupted run, are written from scratch.
 """
 
 from __future__ import annotations
@@ -154,6 +159,7 @@ class ResultsWriter:
         self.min_interval = min_rebuild_interval_s
         self._last_rebuild = 0.0
         self._rebuild_cost = 0.0
+        self._snapshot: _Snapshot | None = None
         self.results: dict[str, StructureResult] = {}
         check_output_folder(self.path)
         exists = self.path.exists() or self.parts.exists()
@@ -220,7 +226,7 @@ class ResultsWriter:
         self.results[r.name] = r
         if time.monotonic() - self._last_rebuild >= max(self.min_interval,
                                                         5 * self._rebuild_cost):
-            self.rebuild(complete=False)
+            self._update()
 
     def ranking(self) -> list[StructureResult]:
         return sorted(self.results.values(), key=lambda r: r.sort_key)
@@ -228,18 +234,42 @@ class ResultsWriter:
     def shards(self) -> list[Path]:
         return sorted(self.parts.glob("*.h5")) if self.parts.is_dir() else []
 
-    def rebuild(self, complete: bool) -> None:
-        start = time.monotonic()
+    def _need_bytes(self) -> int:
         need = 0  # about the shards' size: they hold the same structures
         for shard in self.shards():
             try:
                 need += shard.stat().st_size
             except OSError:
                 pass
+        return int(0.9 * need)
+
+    def rebuild(self, complete: bool) -> None:
+        """Write the whole file from scratch (the final file, an interrupted run's file)."""
+        self._drop_snapshot()
+        start = time.monotonic()
         write_atomically(self.path, lambda buffer: self._write_file(buffer, complete),
-                         int(0.9 * need))
+                         self._need_bytes())
         self._last_rebuild = time.monotonic()
         self._rebuild_cost = self._last_rebuild - start
+
+    def _update(self) -> None:
+        """The file on disk with every result so far (complete=False), from the snapshot."""
+        start = time.monotonic()
+        try:
+            if self._snapshot is None:
+                self._snapshot = _Snapshot(self.header)
+            data = self._snapshot.update(self.results, self.ranking())
+        except BaseException:  # a half-written snapshot is never used again
+            self._drop_snapshot()
+            raise
+        write_atomically(self.path, lambda buffer: buffer.write(data), self._need_bytes())
+        self._last_rebuild = time.monotonic()
+        self._rebuild_cost = self._last_rebuild - start
+
+    def _drop_snapshot(self) -> None:
+        if self._snapshot is not None:
+            self._snapshot.close()
+            self._snapshot = None
 
     def _write_file(self, buffer, complete: bool) -> None:
         with h5py.File(buffer, "w") as f:
@@ -247,17 +277,7 @@ class ResultsWriter:
             group = f.create_group(L.STRUCTURES)
             for name in sorted(self.results):
                 L.write_structure(group.create_group(name), self.results[name])
-            ranked = self.ranking()
-            rank = f.create_group(L.RANKING)
-            rank.create_dataset("names", data=np.array([r.name for r in ranked], dtype=object),
-                                dtype=L.STR)
-            rank.create_dataset("status", data=np.array([r.status.value for r in ranked],
-                                                        dtype=object), dtype=L.STR)
-            rank.create_dataset("objective", data=np.array([r.objective for r in ranked],
-                                                           dtype=np.float64))
-            front = global_front({r.name: r.pareto for r in ranked})
-            if front is not None:  # recomputed from every structure (resumed ones too)
-                write_global(f.create_group(L.PARETO), front)
+            _write_ranking(f, self.ranking())
 
     def finalize(self) -> None:
         """Write the complete file and remove the shards."""
@@ -265,3 +285,49 @@ class ResultsWriter:
         self.rebuild(complete=not missing)
         if not missing:
             shutil.rmtree(self.parts, ignore_errors=True)
+
+
+def _write_ranking(f: h5py.File, ranked: list[StructureResult]) -> None:
+    """`ranking/` and the global Pareto front (recomputed from every structure)."""
+    rank = f.create_group(L.RANKING)
+    rank.create_dataset("names", data=np.array([r.name for r in ranked], dtype=object),
+                        dtype=L.STR)
+    rank.create_dataset("status", data=np.array([r.status.value for r in ranked],
+                                                dtype=object), dtype=L.STR)
+    rank.create_dataset("objective", data=np.array([r.objective for r in ranked],
+                                                   dtype=np.float64))
+    front = global_front({r.name: r.pareto for r in ranked})
+    if front is not None:
+        write_global(f.create_group(L.PARETO), front)
+
+
+class _Snapshot:
+    """An unfinished results file open in memory: each structure is serialized once, the
+    ranking is rewritten at every update; `update` returns the bytes of a complete file."""
+
+    def __init__(self, header: RunHeader):
+        self.buffer = io.BytesIO()
+        self.file = h5py.File(self.buffer, "w")
+        _write_header(self.file, header, complete=False)
+        self.group = self.file.create_group(L.STRUCTURES)
+        self.written: dict[str, StructureResult] = {}
+
+    def update(self, results: dict[str, StructureResult], ranked) -> bytes:
+        for name in sorted(results):
+            if self.written.get(name) is not results[name]:
+                if name in self.group:
+                    del self.group[name]
+                L.write_structure(self.group.create_group(name), results[name])
+                self.written[name] = results[name]
+        for key in (L.RANKING, L.PARETO):
+            if key in self.file:
+                del self.file[key]
+        _write_ranking(self.file, ranked)
+        self.file.flush()
+        return self.buffer.getvalue()
+
+    def close(self) -> None:
+        try:
+            self.file.close()
+        except Exception:  # noqa: BLE001 - an interrupted snapshot is only discarded
+            pass

@@ -213,7 +213,7 @@ def _run(spec) -> StructureResult:
     links = NominalLinks()
     round_task = task  # loop 2's task of this round: its bodies have the selected sizes
     selection, best, kin = None, None, None
-    population = None  # the previous GA's final population (drivetrain.warm_start)
+    population = None  # the final population of the best design so far (drivetrain.warm_start)
     rounds = 0
     for rounds in range(1, MAX_ROUNDS + 1):
         t_loop2 = time.perf_counter()
@@ -237,12 +237,13 @@ def _run(spec) -> StructureResult:
             design = timed("loop3", select_drivetrain, stack, catalogs, payload, rng_sel,
                            settings, budgets=budgets, radii=radii,
                            initial=population if d.warm_start else None)
-            population = design.population
             if design.feasible and (round_best is None or
                                     _score(design) < _score(round_best.design)):
                 problem = design_problem(stack, catalogs, payload, settings, budgets=budgets,
                                          radii=radii)
                 round_best = _Best(cand, stack, problem, design)
+                if best is None or _score(design) < _score(best.design):
+                    population = design.population  # later GAs start from the best so far
         if round_best is None:
             if best is None:
                 return StructureResult(structure.name, Status.INFEASIBLE,

@@ -74,3 +74,36 @@ def test_warm_start_runs_are_reproducible(tmp_path):
     one = run("one.h5", "--workers", "1")                 # cold regressor cache
     two = run("two.h5", "--workers", "2")                 # warm cache, two workers
     assert one == two
+
+
+def test_warm_start_seeds_from_the_best_design_so_far(tmp_path, monkeypatch):
+    """Each later GA of a structure starts from the final population of the best feasible
+    design found before it (its first objective), not from whichever GA ran last."""
+    import synth_cli.selection as selection
+    from synth_cli.pipeline.job import _score, run_structure
+    from synth_cli.pipeline.run import JobSpec
+
+    real, calls = selection.select_drivetrain, []
+
+    def recording(*args, initial=None, **kwargs):
+        design = real(*args, initial=initial, **kwargs)
+        calls.append((initial, design))
+        return design
+    monkeypatch.setattr(selection, "select_drivetrain", recording)
+    example = Path(__file__).parents[1] / "tasks" / "planar_pick_place.yaml"  # 3 candidates
+    raw = yaml.safe_load(example.read_text())
+    raw["catalogs"] = {k: str((example.parent / v).resolve()) for k, v in raw["catalogs"].items()}
+    raw.setdefault("drivetrain", {})["warm_start"] = True
+    task = tmp_path / "planar_warm.yaml"
+    task.write_text(yaml.safe_dump(raw))
+    spec = JobSpec(task_text=task.read_text(), task_path=str(task), structure="S3RRR1", seed=1,
+                   cache=str(tmp_path / "cache"))
+    assert run_structure(spec).status.value == "ok"
+    assert calls[0][0] is None and len(calls) >= 3
+    best, not_last = None, 0
+    for k, (initial, design) in enumerate(calls):
+        assert initial is (None if best is None else best.population)
+        not_last += best is not None and best is not calls[k - 1][1]
+        if design.feasible and (best is None or _score(design) < _score(best)):
+            best = design
+    assert not_last  # some GA followed one that was not the best so far (the old behaviour)

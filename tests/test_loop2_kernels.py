@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -82,6 +83,56 @@ def test_compiled_kernels_equal_the_virtual_machine_bit_for_bit(tmp_path):
 
 
 @needs_cc
+def test_quick_mode_compiles_big_chains_at_O0_bit_for_bit_and_prefers_O1(tmp_path,
+                                                                         monkeypatch):
+    """The default `quick`: a chain with at least QUICK_MIN_INSTRUCTIONS instructions (here
+    lowered so that the SCARA counts as big; the 6-joint 3T3R chains have 24-49 k) is compiled
+    at -O0, equal to the virtual machine bit for bit; a smaller one is left to the virtual
+    machine; `cached` never compiles, and an -O1 entry (synth prepare) is used before -O0."""
+    task = _task("scara_pick_place.yaml")
+    problem = Loop2Problem(examples.scara_rrpr(), task, build_trajectory(task))
+    local, cache = problem._local, CodeCache(tmp_path)
+    size = sum(local[k].n_instructions() for k in kernels.COMPILED)
+    assert size < kernels.QUICK_MIN_INSTRUCTIONS
+    out = kernels.kernels("scara", local, "quick", cache)
+    assert all(out[k] is local[k] for k in local) and not list(tmp_path.glob("*.so"))
+    monkeypatch.setattr(kernels, "QUICK_MIN_INSTRUCTIONS", size)
+    out = kernels.kernels("scara", local, "cached", cache)
+    assert all(out[k] is local[k] for k in local) and not list(tmp_path.glob("*.so"))
+    quick = kernels.kernels("scara", local, "quick", cache)
+    assert sorted(p.name.split("_")[2] for p in tmp_path.glob("scara_*.so")) == \
+        ["hess", "jac"]
+    assert all("_quick_" in p.name for p in tmp_path.glob("scara_*.so"))
+    rng = np.random.default_rng(5)
+    for name in kernels.COMPILED:
+        f, c = local[name], quick[name]
+        assert c is not f and c.class_name() != f.class_name()
+        for _ in range(5):
+            args = [rng.uniform(-1.5, 1.5, f.size_in(i)) for i in range(f.n_in())]
+            args[3] = np.array([rng.choice([-1.0, 1.0])])
+            args[5] = problem.task_inputs * rng.uniform(0.5, 1.5, problem.task_inputs.size)
+            for x, y in zip(f.call(args), c.call(args)):
+                assert np.array_equal(np.asarray(x.nonzeros()), np.asarray(y.nonzeros()))
+    # `cached` now loads the -O0 entries; after an -O1 build every mode loads -O1
+    monkeypatch.setattr(kernels, "QUICK_MIN_INSTRUCTIONS", 10**9)
+    loaded = kernels.kernels("scara", local, "cached", cache)
+    assert all(loaded[k].class_name() == quick[k].class_name() for k in kernels.COMPILED)
+    picked = []
+    real_get = cache.get
+    cache.get = lambda entry, key, build: picked.append(entry) or real_get(entry, key, build)
+    kernels.kernels("scara", local, "quick", cache)
+    assert picked == ["scara_kp_jac_quick", "scara_kp_hess_quick"]
+    for name in kernels.COMPILED:  # an -O1 entry as `synth prepare` writes it (a copy of
+        # the -O0 object: only which entry is picked matters here)
+        quick_so = real_get(*kernels._entry("scara", local[name], kernels.CFLAGS_QUICK), None)
+        real_get(*kernels._entry("scara", local[name]),
+                 lambda path, src=quick_so: shutil.copyfile(src, path))
+    picked.clear()
+    kernels.kernels("scara", local, "cached", cache)
+    assert picked == ["scara_kp_jac", "scara_kp_hess"]
+
+
+@needs_cc
 def test_solve_with_compiled_kernels_equals_the_virtual_machine(tmp_path, monkeypatch):
     monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
     task = _task()
@@ -131,7 +182,7 @@ def test_unbuildable_kernel_falls_back_to_the_virtual_machine(tmp_path, monkeypa
     task = _task()
     problem = Loop2Problem(examples.planar_rrr(), task, build_trajectory(task))
 
-    def broken(f, so):
+    def broken(f, so, flags=None):
         raise OSError(28, "No space left on device")
     monkeypatch.setattr(kernels, "_build", broken)
     out = kernels.kernels("planar", problem._local, "compile", CodeCache(tmp_path))

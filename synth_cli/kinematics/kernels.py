@@ -11,10 +11,15 @@ than CasADi's virtual machine (../shared/reference/loop2-compiled.md); `-ffp-con
 no `-march=native` keep every operation as the virtual machine does it, so the results are the
 same bit for bit (tested) and a run gives the same answers with a cold or a warm cache.
 
-`SYNTH_LOOP2_CODEGEN` chooses what a run does: `cached` (default) uses the compiled functions
-present in the cache and the virtual machine otherwise (a first run is not slowed down by
-compiling; `synth prepare TASK` fills the cache ahead of time), `compile` compiles what is
-missing before the structure is solved, `off` never uses compiled code.
+`SYNTH_LOOP2_CODEGEN` chooses what a run does with a chain whose functions are not in the
+cache: `quick` (default) compiles them at gcc -O0 before the structure's NLP is built, for
+chains with at least QUICK_MIN_INSTRUCTIONS SX instructions in the two functions (the 6-joint
+3T3R chains: 1-3 s of gcc, 2.5-3x faster than the virtual machine, which loop 2 of a feasible
+3T3R structure with bodies repays within the same run, docs/performance.md), so a rerun is
+compiled; `cached` never compiles; `compile` compiles what is missing at -O1 (as
+`synth prepare`: 5-18 s of gcc per 6-joint chain, 5-13x faster); `off` never uses compiled
+code. Every mode but `off` uses what is in the cache, -O1 before -O0. All flag sets give the
+virtual machine's values bit for bit, so the mode and the cache's state change the time only.
 """
 
 from __future__ import annotations
@@ -33,30 +38,34 @@ from ..symbolic.codecache import CodeCache
 from ..symbolic.compiled import _compiler, library_key
 
 log = logging.getLogger(__name__)
-MODES = ("cached", "compile", "off")
+MODES = ("quick", "cached", "compile", "off")
 CFLAGS = ("-O1", "-ffp-contract=off", "-fPIC", "-shared")
+CFLAGS_QUICK = ("-O0", "-ffp-contract=off", "-fPIC", "-shared")
 COMPILED = ("jac", "hess")
+# below this (jac + hess instructions: 2T1R and 3T1R chains) a quick compile does not pay
+QUICK_MIN_INSTRUCTIONS = 10_000
 
 
 def mode() -> str:
-    value = os.environ.get("SYNTH_LOOP2_CODEGEN", "cached").strip().lower() or "cached"
+    value = os.environ.get("SYNTH_LOOP2_CODEGEN", "quick").strip().lower() or "quick"
     if value not in MODES:
         raise ConfigError(f"SYNTH_LOOP2_CODEGEN: {value!r} is not one of {', '.join(MODES)}")
     return value
 
 
-def _entry(prefix: str, f: ca.Function) -> tuple[str, str]:
-    """(cache entry name, key) of a keypoint function."""
-    return f"{prefix}_{f.name()}", library_key(f.serialize(), "external", " ".join(CFLAGS))
+def _entry(prefix: str, f: ca.Function, flags=CFLAGS) -> tuple[str, str]:
+    """(cache entry name, key) of a keypoint function compiled with `flags`."""
+    name = f"{prefix}_{f.name()}" + ("" if flags == CFLAGS else "_quick")
+    return name, library_key(f.serialize(), "external", " ".join(flags))
 
 
-def _build(f: ca.Function, so: Path) -> None:
+def _build(f: ca.Function, so: Path, flags=CFLAGS) -> None:
     cc = _compiler()
     with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
         gen = ca.CodeGenerator(f"{f.name()}.c", {"with_header": False})
         gen.add(f)
         gen.generate(tmp + os.sep)
-        proc = subprocess.run([cc, *CFLAGS, f"{f.name()}.c", "-o", "out.so", "-lm"], cwd=tmp,
+        proc = subprocess.run([cc, *flags, f"{f.name()}.c", "-o", "out.so", "-lm"], cwd=tmp,
                               capture_output=True, text=True)
         if proc.returncode != 0:
             raise SolveError(f"compiling {f.name()} failed: {proc.stderr.strip()[:500]}")
@@ -91,19 +100,27 @@ def kernels(prefix: str, local: dict[str, ca.Function], how: str | None = None,
     if how == "off" or _compiler() is None:
         return local
     cache = cache or CodeCache()
+    build_flags = {"compile": CFLAGS, "cached": None}.get(how, CFLAGS_QUICK)
+    if build_flags is CFLAGS_QUICK and sum(local[name].n_instructions() for name in COMPILED) \
+            < QUICK_MIN_INSTRUCTIONS:
+        build_flags = None
     out = dict(local)
     for name in COMPILED:
         f = local[name]
-        entry, key = _entry(prefix, f)
-        if how == "cached" and cache.check(entry, key) == "absent":
+        present = [flags for flags in (CFLAGS, CFLAGS_QUICK)
+                   if cache.check(*_entry(prefix, f, flags)) != "absent"]
+        flags = present[0] if present else build_flags
+        if flags is None:
             continue
+        entry, key = _entry(prefix, f, flags)
         t0 = time.perf_counter()
         try:
-            so = cache.get(entry, key, lambda path, f=f: _build(f, path))
+            so = cache.get(entry, key, lambda path, f=f, flags=flags: _build(f, path, flags))
         except (OSError, SolveError) as exc:  # e.g. a full cache disk: the VM, same values
             log.warning("%s: cannot build compiled %s (%s); using CasADi's virtual machine",
                         prefix, f.name(), str(exc).splitlines()[0][:300] if str(exc) else exc)
             continue
         out[name] = ca.external(f.name(), str(so))
-        log.debug("%s: compiled %s in %.2f s", prefix, name, time.perf_counter() - t0)
+        log.debug("%s: compiled %s (%s) in %.2f s", prefix, name, flags[0],
+                  time.perf_counter() - t0)
     return out

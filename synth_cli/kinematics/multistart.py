@@ -18,7 +18,7 @@ from .ik import BatchKinematics, check_trajectory, trajectory_ik
 from .iterates import clearance_note
 from .nlp import Loop2Problem
 from .nominal import NominalLinks
-from .problems import cached_problem
+from .problems import build_nlp, cached_problem
 from .result import (Candidate, KinematicResult, Objectives, ResultStatus, SolverStatus,
                      StartRecord)
 from .starts import generate_starts, warm_starts
@@ -42,7 +42,6 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
     t0 = time.perf_counter()
     traj = trajectory if trajectory is not None else build_trajectory(task)
     problem, kin, build_s = cached_problem(structure, task, traj)
-    terms = problem.nlp_free[1]  # the same terms as the full NLP's
     lbx, ubx = problem.x_bounds()
     link_p = links.vector(problem.n)
 
@@ -51,6 +50,9 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
                                tuple(records), build_s, time.perf_counter() - t0)
 
     def solve(starts, warm=False, stop=0) -> list[tuple[StartRecord, np.ndarray]]:
+        nonlocal build_s
+        if starts:
+            build_s += build_nlp(problem)  # not before: a structure without starts skips it
         runs = []
         for st in starts:
             if stop and len(runs) == stop and not any(r.status.converged for r, _ in runs) \
@@ -76,6 +78,7 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
                           f"reaches every keypoint inside the limits")
         runs += solve(starts, stop=task.solver.stop_after_failures)
     records = [r for r, _ in runs]
+    terms = problem.nlp_free[1]  # the same terms as the full NLP's
     converged = sorted((run for run in runs if run[0].status.converged),
                        key=lambda run: run[0].objective)
     if not converged:

@@ -54,8 +54,8 @@ def cached_problem(structure: Structure, task: Task, traj: Trajectory
             return hit[0], hit[1], 0.0
     t0 = time.perf_counter()
     problem = Loop2Problem(structure, task, traj)
-    problem.nlp_free  # noqa: B018 - build the SX graph and the solver now (the NLP with
-    # every clearance row only when a start needs it: kinematics/activeset.py)
+    # the NLPs are built when a start needs them (`build_nlp`): a structure without a
+    # screened start never builds (nor compiles) one
     kin = BatchKinematics(problem)
     build_s = time.perf_counter() - t0
     with _lock:
@@ -64,6 +64,17 @@ def cached_problem(structure: Structure, task: Task, traj: Trajectory
         while len(_cache) > MAX_PROBLEMS:
             _cache.popitem(last=False)
     return problem, kin, build_s
+
+
+def build_nlp(problem: Loop2Problem) -> float:
+    """Build the problem's first NLP (`nlp_free`: the SX graph, its compiled keypoint functions
+    where `SYNTH_LOOP2_CODEGEN` says so, the solver) unless it is built; -> seconds spent (the
+    NLP with every clearance row follows when a start needs it: kinematics/activeset.py)."""
+    if "nlp_free" in problem.__dict__:
+        return 0.0
+    t0 = time.perf_counter()
+    problem.nlp_free  # noqa: B018
+    return time.perf_counter() - t0
 
 
 def clear() -> None:

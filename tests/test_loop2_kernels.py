@@ -187,3 +187,28 @@ def test_unbuildable_kernel_falls_back_to_the_virtual_machine(tmp_path, monkeypa
     monkeypatch.setattr(kernels, "_build", broken)
     out = kernels.kernels("planar", problem._local, "compile", CodeCache(tmp_path))
     assert all(out[k] is problem._local[k] for k in problem._local)
+
+
+def test_structure_without_screened_start_builds_no_nlp(tmp_path, monkeypatch):
+    """The NLP (and in `quick` mode its compile) is built when the first start needs it: a
+    structure for which no sampled design passes the screening (the planar RRR with links of
+    at most 1 cm) builds neither; with reachable links the same call builds and compiles."""
+    from synth_cli.kinematics.problems import cached_problem
+
+    monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("SYNTH_LOOP2_CODEGEN", "quick")
+    monkeypatch.setattr(kernels, "QUICK_MIN_INSTRUCTIONS", 0)  # compile even the planar RRR
+    base = _task()
+    short = dataclasses.replace(base, link_lengths=dataclasses.replace(
+        base.link_lengths, a_m=(-0.01, 0.01), d_m=(-0.01, 0.01)))
+    for task, reachable in ((short, False), (base, True)):
+        traj = build_trajectory(task)
+        clear()
+        result = synthesize(examples.planar_rrr(), task, np.random.default_rng(3),
+                            trajectory=traj)
+        problem = cached_problem(examples.planar_rrr(), task, traj)[0]
+        assert bool(result.starts) == reachable and ("nlp_free" in problem.__dict__) == reachable
+        assert bool(list(tmp_path.rglob("*kp_hess_quick*.so"))) == reachable
+        if not reachable:
+            assert not result.feasible and "no start among" in result.reason
+    clear()

@@ -28,6 +28,7 @@ MAX_PROBLEMS = 2  # a worker runs one structure at a time; a 6-joint NLP holds ~
 _cache: collections.OrderedDict[tuple[str, str], tuple[Loop2Problem, BatchKinematics]] = \
     collections.OrderedDict()
 _lock = threading.Lock()
+_build_lock = threading.Lock()  # a cached problem may reach two threads before its NLP exists
 
 
 def problem_key(structure: Structure, task: Task, traj: Trajectory) -> tuple[str, str]:
@@ -73,7 +74,8 @@ def build_nlp(problem: Loop2Problem) -> float:
     if "nlp_free" in problem.__dict__:
         return 0.0
     t0 = time.perf_counter()
-    problem.nlp_free  # noqa: B018
+    with _build_lock:
+        problem.nlp_free  # noqa: B018
     return time.perf_counter() - t0
 
 

@@ -1,7 +1,8 @@
 """GA warm start (drivetrain.warm_start): a GA started from another GA's final population
-ends no worse than the best design it was given (elitist survival), the default keeps the old
-results, and a warm-started run gives the same results with 1 and 2 workers and with a cold or
-a warm cache."""
+ends no worse than the best design it was given (elitist survival), only the best share of
+it seeds the GA, each later GA of a structure starts from the best design so far (the default
+since issue 15), and a warm-started run gives the same results with 1 and 2 workers and with a
+cold or a warm cache."""
 
 from __future__ import annotations
 

@@ -137,9 +137,9 @@ class DriveTrain:
     population: int = 100
     generations: int = 100
     stall_generations: int = 25
-    # start each GA after the structure's first from the previous GA's final population (the
-    # previous candidate's, or the previous round's)
-    warm_start: bool = False
+    # start each GA after the structure's first from the final population of the best
+    # feasible design so far (its best 10 %; the rest random)
+    warm_start: bool = True
 
 
 @dataclass(frozen=True)

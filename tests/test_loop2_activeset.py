@@ -72,6 +72,30 @@ def test_active_set_results_satisfy_every_clearance_row():
     assert more  # the planar optimum without bodies collides (test_collision_synthesis)
 
 
+def test_known_rows_start_bounded_and_results_satisfy_every_row():
+    """With the rows an earlier start needed (`known`, as multistart.py passes them), the
+    first step bounds them (self-collision pairs as separating planes: x keeps its layout),
+    and a converged result satisfies every clearance row of the full NLP."""
+    task, problem, kin = _planar()
+    starts, _ = generate_starts(problem, kin, np.random.default_rng(task.seed), 6)
+    tol = task.solver.constr_viol_tol
+    known, used = None, 0
+    for st in starts:
+        x0, lbx, ubx = _x0(problem, st)
+        run = solve_start(problem, kin, x0, lbx, ubx, problem.parameters(NominalLinks(),
+                                                                         st.sign), known=known)
+        assert run.x.size == problem.nx
+        if known is not None:
+            assert np.all(run.rows[known])
+            used += 1
+        if run.status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+            continue
+        assert np.asarray(problem.clearance_values(run.x)).min() >= -tol
+        if run.rows is not None and run.rows.any():
+            known = run.rows if known is None else known | run.rows
+    assert used
+
+
 def test_without_rows_one_plain_solve():
     """Nothing checked: one IPOPT solve of the plain NLP, the same x bit for bit."""
     task, problem, kin = _planar(self_collision=False)

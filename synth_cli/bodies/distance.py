@@ -42,6 +42,12 @@ def point_segment(p, a, b) -> np.ndarray:
 
 def segment_segment(a1, b1, a2, b2) -> np.ndarray:
     """Distance between segments a1-b1 and a2-b2 (Ericson 5.1.9, clamped)."""
+    c1, c2 = segment_closest(a1, b1, a2, b2)
+    return np.linalg.norm(c1 - c2, axis=-1)
+
+
+def segment_closest(a1, b1, a2, b2) -> tuple[np.ndarray, np.ndarray]:
+    """The closest points c1 on a1-b1 and c2 on a2-b2 (`segment_segment`)."""
     a1, b1, a2, b2 = (np.asarray(x, float) for x in (a1, b1, a2, b2))
     d1, d2, r = b1 - a1, b2 - a2, a1 - a2
     a, e, f = _dot(d1, d1), _dot(d2, d2), _dot(d2, r)
@@ -64,7 +70,7 @@ def segment_segment(a1, b1, a2, b2) -> np.ndarray:
     t = np.where(small2, 0.0, t)
     c1 = a1 + s[..., None] * d1
     c2 = a2 + t[..., None] * d2
-    return np.linalg.norm(c1 - c2, axis=-1)
+    return c1, c2
 
 
 def box_sdf(p, rot, centre, half) -> np.ndarray:

@@ -11,7 +11,10 @@ the ends of the segments, and every row's barrier term feeds them into the Newto
 
 So a start is solved in steps, each an IPOPT solve, and a result is accepted only when every
 clearance row of the full NLP holds at it:
-1. the NLP without clearance rows (`Loop2Problem.nlp_free`) from the start;
+1. the NLP without clearance rows (`Loop2Problem.nlp_free`) from the start; or, when earlier
+   starts of the structure needed rows (`known`, multistart.py), the NLP with those rows:
+   the structures whose optimum without rows collides (mostly 2+ prismatic joints) then skip
+   a solve that would collide again and one round per start;
 2. every clearance row is evaluated at the result; when none is violated (by more than
    IPOPT's constraint tolerance), the result satisfies the full NLP, and since the rows that
    were left out hold there it is a KKT point of the full NLP as well: done;
@@ -24,7 +27,11 @@ clearance row of the full NLP holds at it:
    (the set only grows), and the NLP with only the active rows (`Loop2Problem.nlp_rows`,
    built once per set) is solved again from the start (collision-free at the keypoints:
    screened); back to 2, at most ROUNDS times; then once more with every row (the full NLP,
-   `Loop2Problem.nlp`), whose IPOPT status is the start's.
+   `Loop2Problem.nlp`), whose IPOPT status is the start's. In `nlp_rows` an active
+   self-collision pair is a separating plane per keypoint (kinematics/planes.py: the same
+   feasible set, smooth; its variables start at the closest points and are dropped from the
+   result), not the kinked distance row: from 2-5 of 8 starts of the costly SCARA structures
+   the solve with rows ran into the iteration cap at those kinks.
 A step that does not converge ends the start with its status. From the start, not from the
 colliding result: from there IPOPT pushed each keypoint out on its nearest side, so the links
 passed through each other between keypoints (every such optimum failed the full-trajectory
@@ -56,6 +63,8 @@ class Run:
     x: np.ndarray
     steps: int  # IPOPT solves
     active: int  # clearance rows of a keypoint bounded in the last step
+    # those rows (bool per row of a keypoint); None: none, or the last step was the full NLP
+    rows: np.ndarray | None = None
 
 
 def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
@@ -72,25 +81,41 @@ def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
     return {label for label, bad in zip(cl.labels, low) if bad}
 
 
-def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = False) -> Run:
+def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = False,
+                known: np.ndarray | None = None) -> Run:
     """Steps 1-3 of the module docstring from x0 (`warm`: the warm solvers, for starts at
-    an earlier optimum; kin: the problem's `BatchKinematics`)."""
+    an earlier optimum; kin: the problem's `BatchKinematics`). `known` (bool per clearance
+    row of a keypoint): rows that earlier starts of the structure needed; with any, step 1
+    solves the NLP with them (`nlp_rows`) instead of the NLP without rows."""
     its, seconds, steps = 0, 0.0, 0
 
-    def step(solver, x, lo, hi):
+    def step(solver, x, lo, hi, planes=()):
         nonlocal its, seconds, steps
         t0 = time.perf_counter()
-        sol = solver(x0=x, lbx=lbx, ubx=ubx, lbg=lo, ubg=hi, p=p)
+        lx, ux = lbx, ubx
+        if planes:  # the planes' variables follow x (kinematics/planes.py)
+            w0 = problem.plane_x0(x, planes)
+            x = np.concatenate([x, w0])
+            n_only = np.tile(np.r_[1.0, 1.0, 1.0, np.inf], w0.size // 4)
+            lx, ux = np.concatenate([lbx, -n_only]), np.concatenate([ubx, n_only])
+        sol = solver(x0=x, lbx=lx, ubx=ux, lbg=lo, ubg=hi, p=p)
         seconds += time.perf_counter() - t0
         stats = solver.stats()
         its += int(stats["iter_count"])
         steps += 1
-        return stats["return_status"], np.asarray(sol["x"]).ravel(), float(sol["f"])
+        return (stats["return_status"], np.asarray(sol["x"]).ravel()[:problem.nx],
+                float(sol["f"]))
 
-    free, _, lbg, ubg = problem.nlp_free  # built first: the others only when needed
-    status, x, f = step(problem.warm_solver_free if warm else free, x0, lbg, ubg)
     nc = problem.n_clearance
     active = np.zeros(nc, dtype=bool)  # rows of a keypoint, bounded at every keypoint
+    full = False
+    if nc and known is not None and known.any():
+        active |= known
+        solver, lbg, ubg, planes = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
+        status, x, f = step(solver, x0, lbg, ubg, planes)
+    else:
+        free, _, lbg, ubg = problem.nlp_free  # built first: the others only when needed
+        status, x, f = step(problem.warm_solver_free if warm else free, x0, lbg, ubg)
     if not nc:
         return Run(status, its, seconds, f, x, steps, 0)
     tol = problem.task.solver.constr_viol_tol
@@ -108,11 +133,11 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
                 break
             near = near | extra
         if k == ROUNDS or not np.any(near & ~active):  # every row bounded, IPOPT decides
-            active[:] = True
+            active[:], full = True, True
             solver, _, lo, hi = problem.nlp
-            solver = problem.warm_solver if warm else solver
+            solver, planes = problem.warm_solver if warm else solver, ()
         else:
             active |= near
-            solver, lo, hi = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
-        status, x, f = step(solver, x0, lo, hi)
-    return Run(status, its, seconds, f, x, steps, int(active.sum()))
+            solver, lo, hi, planes = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
+        status, x, f = step(solver, x0, lo, hi, planes)
+    return Run(status, its, seconds, f, x, steps, int(active.sum()), None if full else active)

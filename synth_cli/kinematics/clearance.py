@@ -86,6 +86,26 @@ def _sdf(ob, p):
     return outside + ca.fmin(ca.mmax(q), 0)
 
 
+def capsule_ends(bodies: RobotBodies, frames, t_ee) -> list[tuple]:
+    """Per body its world endpoints (a, b) (SX 3 each) from the `ChainModel.fk` output."""
+    allf = [frames[:, 4 * k:4 * k + 4] for k in range(frames.shape[1] // 4)] + [t_ee]
+
+    def point(fi, pt, rest):
+        f = allf[fi]
+        origin = rest_origin(f, allf[fi - 1], ca.dot) if rest else f[:3, 3]
+        return f[:3, :3] @ ca.DM(pt) + origin
+
+    return [(point(b.frame_a, b.point_a, b.rest_a), point(b.frame_b, b.point_b, b.rest_b))
+            for b in bodies.bodies]
+
+
+def self_rows(bodies: RobotBodies, env: Environment) -> list[tuple[int, int]]:
+    """The self-collision pairs (i, k) with a row, in row order: the first rows of
+    `clearance_rows`."""
+    r, safety = bodies.radii, env.safety_distance_m + NLP_MARGIN_M
+    return [(i, k) for i, k in bodies.self_pairs if r[i] + r[k] + safety > 0]
+
+
 def keypoint_clearance(bodies: RobotBodies, env: Environment, frames, t_ee) -> ca.SX:
     """All clearance constraints (g >= 0) of one configuration; frames: SX 4 x 4(n+1) (the
     `ChainModel.fk` output), t_ee: SX 4 x 4."""
@@ -100,24 +120,15 @@ def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee, band_m: 
     `labels` (a list) receives per row the pair label of `RobotBodies.clearances`."""
     labels = [] if labels is None else labels
     names = [b.name for b in bodies.bodies]
-    allf = [frames[:, 4 * k:4 * k + 4] for k in range(frames.shape[1] // 4)] + [t_ee]
-
-    def point(fi, pt, rest):
-        f = allf[fi]
-        origin = rest_origin(f, allf[fi - 1], ca.dot) if rest else f[:3, 3]
-        return f[:3, :3] @ ca.DM(pt) + origin
-
-    ends = [(point(b.frame_a, b.point_a, b.rest_a), point(b.frame_b, b.point_b, b.rest_b))
-            for b in bodies.bodies]
+    ends = capsule_ends(bodies, frames, t_ee)
     r = bodies.radii
     safety = env.safety_distance_m + NLP_MARGIN_M
     g, thr = [], []
-    for i, k in bodies.self_pairs:
+    for i, k in self_rows(bodies, env):
         c = r[i] + r[k] + safety
-        if c > 0:
-            g.append(segment_segment_sq(*ends[i], *ends[k]) / c**2 - 1)
-            thr.append((c + band_m) ** 2 / c**2 - 1)
-            labels.append((names[i], names[k]))
+        g.append(segment_segment_sq(*ends[i], *ends[k]) / c**2 - 1)
+        thr.append((c + band_m) ** 2 / c**2 - 1)
+        labels.append((names[i], names[k]))
     for ob in env.obstacles:
         for i, (a, b) in enumerate(ends):
             if ob.kind is ShapeKind.SPHERE:

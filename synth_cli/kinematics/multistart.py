@@ -25,27 +25,42 @@ from .starts import generate_starts, warm_starts
 from .toolframe import realign
 
 log = logging.getLogger(__name__)
+# a start begins with the clearance rows earlier starts of the structure needed
+# (kinematics/activeset.py; docs/performance.md "Issue 12"); when that gives no feasible
+# design, the structure runs again without (the same starts)
+CARRY_ROWS = True
+CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 DISTINCT = 1e-4  # optima whose four objective values agree to this (relative) are copies
 
 
 def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
                trajectory: Trajectory | None = None,
                links: NominalLinks = NominalLinks(),
-               warm_start: tuple[Candidate, ...] = ()) -> KinematicResult:
+               warm_start: tuple[Candidate, ...] = (), carry: bool | None = None
+               ) -> KinematicResult:
     """Kinematic dimensional synthesis of one structure; never raises for an infeasible
     structure (the result says why).
 
     The NLP of (structure, task, trajectory) is built once per process and reused (`links`
     are its parameters). With `warm_start` (earlier candidates of this structure and task),
     IPOPT starts from their solutions only; `rng` is used only when none of them converges
-    (then the random multistart runs as without warm starts)."""
+    (then the random multistart runs as without warm starts). `carry`: see CARRY_ROWS."""
     t0 = time.perf_counter()
+    rng_state, carried = rng.bit_generator.state, []
+    carry = CARRY_ROWS if carry is None else carry
     traj = trajectory if trajectory is not None else build_trajectory(task)
     problem, kin, build_s = cached_problem(structure, task, traj)
     lbx, ubx = problem.x_bounds()
     link_p = links.vector(problem.n)
 
     def result(status, reason, candidates=(), records=()):
+        if status is ResultStatus.INFEASIBLE and any(carried):
+            again = np.random.Generator(type(rng.bit_generator)())
+            again.bit_generator.state = rng_state
+            res = synthesize(structure, task, again, trajectory=traj, links=links,
+                             warm_start=warm_start, carry=False)
+            return dataclasses.replace(res, build_time_s=build_s,
+                                       time_s=time.perf_counter() - t0)
         return KinematicResult(structure.name, status, reason, tuple(candidates),
                                tuple(records), build_s, time.perf_counter() - t0)
 
@@ -53,14 +68,17 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         nonlocal build_s
         if starts:
             build_s += build_nlp(problem)  # not before: a structure without starts skips it
-        runs = []
+        runs, known = [], None  # clearance rows that earlier starts needed (activeset.py)
         for st in starts:
             if stop and len(runs) == stop and not any(r.status.converged for r, _ in runs) \
                     and len({r.status for r, _ in runs}) == 1:
                 break  # the first `stop` starts all failed alike
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
             run = solve_start(problem, kin, x0, lbx, ubx, problem.parameters(links, st.sign),
-                              warm=warm)
+                              warm=warm, known=known if carry else None)
+            carried.append(carry and known is not None)
+            if run.rows is not None and run.status in CONVERGED:
+                known = run.rows if known is None else known | run.rows
             record = StartRecord(SolverStatus.from_ipopt(run.status), run.iterations,
                                  run.seconds, run.objective, st.sign, st.screened)
             runs.append((record, run.x))

@@ -33,7 +33,8 @@ from ..structures import Structure
 from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
-from .clearance import ACTIVATION_BAND_M, clearance_rows
+from . import planes as pl
+from .clearance import ACTIVATION_BAND_M, NLP_MARGIN_M, capsule_ends, clearance_rows, self_rows
 from .kernels import kernels
 from .nominal import NominalLinks, nominal_delta
 from .plane import ToolPlane, tool_plane
@@ -42,6 +43,8 @@ from .toolframe import UP, heading_axis, tool_placement
 CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction of the limit
 JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the limits
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
+# the active self-collision pairs as separating planes (kinematics/planes.py), not as rows
+PLANES = True
 MAX_ROW_SETS = 8  # NLPs with a subset of the clearance rows kept per problem (`nlp_rows`)
 LENGTH_KEYS = ("a", "b", "d")
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
@@ -320,6 +323,7 @@ class Loop2Problem:
         g, thr = clearance_rows(self.bodies, self.environment, frames, t_ee,
                                 ACTIVATION_BAND_M, labels)
         self._clearance_labels = tuple(labels)
+        self._clearance_ends = capsule_ends(self.bodies, frames, t_ee)
         return rc, blk, g, thr
 
     @property
@@ -483,27 +487,110 @@ class Loop2Problem:
         return {}
 
     def nlp_rows(self, cols: tuple[int, ...], warm: bool = False):
-        """(solver, lbg, ubg) of the NLP with only the clearance rows `cols` of every keypoint
-        (indices into a keypoint's rows; built once per set and kept)."""
+        """(solver, lbg, ubg, planes) of the NLP with only the clearance rows `cols` of every
+        keypoint (indices into a keypoint's rows; built once per set and kept). The
+        self-collision rows among them are separating planes (kinematics/planes.py) when
+        PLANES is on: `planes` lists them (indices into `plane_pairs`), and the solver's x
+        is x (nx) followed by their variables (`plane_x0`)."""
         key = (tuple(int(c) for c in cols), warm)
         if key not in self._subsets:
             if len(self._subsets) >= 2 * MAX_ROW_SETS:
                 self._subsets.clear()
-            solver, _, lbg, ubg = self._build(key[0])
+            npair = len(self.plane_pairs) if PLANES else 0
+            planes = tuple(c for c in key[0] if c < npair)
+            rows = tuple(c for c in key[0] if c >= npair)
+            solver, _, lbg, ubg = self._build(rows, planes)
             if warm:
-                spec, opts = self._specs[key[0]]
+                spec, opts = self._specs[(rows, planes) if planes else rows]
                 solver = ca.nlpsol(f"loop2_{self.structure.name}_rows_warm", "ipopt", spec,
                                    dict(opts, **WARM_IPOPT))
-            self._subsets[key] = (solver, lbg, ubg)
+            self._subsets[key] = (solver, lbg, ubg, planes)
         return self._subsets[key]
 
-    def _build(self, which: tuple[int, ...] | None):
-        """The NLP with the clearance rows `which` of every keypoint (None: all, (): none)."""
+    @property
+    def plane_pairs(self) -> list[tuple[int, int]]:
+        """The self-collision pairs (body indices) in the order of their rows, which are the
+        first rows of a keypoint's clearance rows."""
+        return self_rows(self.bodies, self.environment)
+
+    def plane_x0(self, x: np.ndarray, planes: tuple[int, ...]) -> np.ndarray:
+        """The plane variables (M * 4 len(planes), keypoint-major) from the closest points of
+        the pairs `planes` at x's keypoints."""
+        if not planes:
+            return np.zeros(0)
+        nrc = self.chain.n_rho + self.n
+        pts = np.asarray(self._capsule_points(x[:nrc], np.reshape(
+            x[nrc:self.nx], (self.m, 4 * self.n)).T)).T.reshape(self.m, 2, -1, 3)
+        pairs = [self.plane_pairs[j] for j in planes]
+        return pl.plane_start(pts[:, 0], pts[:, 1], pairs, self.bodies.radii,
+                              self.environment.safety_distance_m + NLP_MARGIN_M).ravel()
+
+    @cached_property
+    def _capsule_points(self) -> ca.Function:
+        """(rc, blocks (4n x M)) -> (6 nb x M): per keypoint every body's a, then every b."""
+        rc, blk, _, _ = self._clearance_sx
+        ends = self._clearance_ends
+        f = ca.Function("capsule_points", [rc, blk], [ca.vertcat(
+            *[a for a, _ in ends], *[b for _, b in ends])])
+        return f.map(self.m, [True, False], [False])
+
+    @cached_property
+    def _plane_fns(self) -> dict:
+        return {}
+
+    def _plane_functions(self, planes: tuple[int, ...]) -> dict:
+        """g (the planes' rows of a keypoint), Jacobian and Hessian triangle in [z, w] of one
+        keypoint (w: its plane variables)."""
+        if planes not in self._plane_fns:
+            rc, blk, _, _ = self._clearance_sx
+            w = ca.SX.sym("w", pl.VARIABLES * len(planes))
+            g = pl.plane_rows(self._clearance_ends, [self.plane_pairs[j] for j in planes],
+                              self.bodies.radii,
+                              self.environment.safety_distance_m + NLP_MARGIN_M, w)
+            zw, lam = ca.vertcat(rc, blk, w), ca.SX.sym("lam", g.numel())
+            self._plane_fns[planes] = {
+                "g": ca.Function("kp_plane_g", [rc, blk, w], [g]),
+                "jac": ca.Function("kp_plane_jac", [rc, blk, w], [g, ca.jacobian(g, zw)]),
+                "hess": ca.Function("kp_plane_hess", [rc, blk, w, lam],
+                                    [ca.triu(ca.hessian(ca.dot(lam, g), zw)[0])])}
+        return self._plane_fns[planes]
+
+    def _plane_columns(self, k: int, nw: int) -> np.ndarray:
+        """Indices in the NLP's x of keypoint k's [z, w] (w: nw plane variables)."""
+        return np.concatenate([self._columns(k), self.nx + nw * k + np.arange(nw)])
+
+    def _plane_block(self, rc, blocks, w, row0: int, planes):
+        """(g, Jacobian values, rows, cols) of the planes' rows, from row0 of g."""
+        m, loc, nw = self.m, self._plane_functions(planes), w.shape[0]
+        g_k, jac_k = loc["jac"].map(m, [True, False, False], [False, False])(rc, blocks, w)
+        jr, jc = _triplet(loc["jac"].sparsity_out(1))
+        nc = loc["g"].numel_out(0)
+        rows = np.concatenate([row0 + k * nc + jr for k in range(m)])
+        cols = np.concatenate([self._plane_columns(k, nw)[jc] for k in range(m)])
+        return ca.vec(g_k), _nonzeros(jac_k), rows, cols
+
+    def _plane_hessian(self, rc, blocks, w, lam_c, planes):
+        m, loc, nw = self.m, self._plane_functions(planes), w.shape[0]
+        hess_k = loc["hess"].map(m, [True, False, False, False], [False])(
+            rc, blocks, w, ca.reshape(lam_c, loc["g"].numel_out(0), m))
+        hr, hc = _triplet(loc["hess"].sparsity_out(0))
+        return (_nonzeros(hess_k),
+                np.concatenate([self._plane_columns(k, nw)[hr] for k in range(m)]),
+                np.concatenate([self._plane_columns(k, nw)[hc] for k in range(m)]))
+
+    def _build(self, which: tuple[int, ...] | None, planes: tuple[int, ...] = ()):
+        """The NLP with the clearance rows `which` of every keypoint (None: all, (): none)
+        and the separating planes of the self-collision rows `planes` (`nlp_rows`); its x is
+        x (nx) followed by the planes' variables, keypoint-major."""
         n, m, nr = self.n, self.m, self.chain.n_rho
         nrc, loc = nr + n, kernels(self.chain_key, self._local)
         neq = loc["g"].numel_out(0) - 2
-        x, p = ca.MX.sym("x", self.nx), ca.MX.sym("p", 1 + 2 * n)
+        nw = pl.VARIABLES * len(planes)
+        nx_all = self.nx + m * nw
+        x_all, p = ca.MX.sym("x", nx_all), ca.MX.sym("p", 1 + 2 * n)
+        x = x_all[:self.nx] if nw else x_all
         rc, blocks = x[:nrc], ca.reshape(x[nrc:], 4 * n, m)
+        w = ca.reshape(x_all[self.nx:], nw, m) if nw else None
         sign, links = p[0], p[1:]
         data = ca.DM(self.keypoint_data)
         shared = [True, False, False, True, True, True]
@@ -519,6 +606,9 @@ class Loop2Problem:
         clear = None if loc_c is None else self._clearance_block(rc, blocks, n_base, loc_c)
         if clear is not None:
             g = ca.vertcat(g, clear[0])
+        plane = None if not nw else self._plane_block(rc, blocks, w, g.numel(), planes)
+        if plane is not None:
+            g = ca.vertcat(g, plane[0])
         rho_sx = ca.SX.sym("rho", nr)
         size_sx = self._size(rho_sx)
         f0 = self.task.objective.size * size_sx / self.length_m
@@ -531,8 +621,9 @@ class Loop2Problem:
         h0, gh0, hh0 = head(x[:nr])
         f = fk + h0
         grad = ca.densify(ca.vertcat(gh0 + ca.sum2(grad_k[:nr, :]), ca.sum2(grad_k[nr:nrc, :]),
-                                     ca.vec(grad_k[nrc:, :])))
-        grad_f = ca.Function("nlp_grad_f", [x, p], [f, grad], ["x", "p"], ["f", "grad_f_x"])
+                                     ca.vec(grad_k[nrc:, :]), ca.DM.zeros(m * nw)))
+        grad_f = ca.Function("nlp_grad_f", [x_all, p], [f, grad], ["x", "p"],
+                             ["f", "grad_f_x"])
 
         # Jacobian: every nonzero of the mapped local Jacobians has one place; g comes from
         # the same mapped call (nlp_jac_g returns both)
@@ -543,13 +634,14 @@ class Loop2Problem:
         cols = [self._columns(k)[jc] for k in range(m)] + [lc]
         values = ca.vertcat(_nonzeros(jac_k), ca.DM(lin.nonzeros()))
         g_all = constraints(g_k)
-        if clear is not None:
-            values = ca.vertcat(values, clear[1])
-            rows, cols = rows + [clear[2]], cols + [clear[3]]
-            g_all = ca.vertcat(g_all, clear[0])
+        for block in (clear, plane):
+            if block is not None:
+                values = ca.vertcat(values, block[1])
+                rows, cols = rows + [block[2]], cols + [block[3]]
+                g_all = ca.vertcat(g_all, block[0])
         jac = _scatter(values, np.concatenate(rows), np.concatenate(cols),
-                       g.numel(), self.nx)
-        jac_g = ca.Function("nlp_jac_g", [x, p], [g_all, jac], ["x", "p"],
+                       g.numel(), nx_all)
+        jac_g = ca.Function("nlp_jac_g", [x_all, p], [g_all, jac], ["x", "p"],
                             ["g", "jac_g_x"])
 
         s = self.task.solver
@@ -569,16 +661,23 @@ class Loop2Problem:
             rows = [self._columns(k)[hr] for k in range(m)] + [h0r]
             cols = [self._columns(k)[hc] for k in range(m)] + [h0c]
             values = ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0))
+            n_clear = 0 if clear is None else clear[0].numel()
             if clear is not None:
-                hv, hcr, hcc = self._clearance_hessian(rc, blocks, lam_g[n_base:], loc_c)
+                hv, hcr, hcc = self._clearance_hessian(
+                    rc, blocks, lam_g[n_base:n_base + n_clear], loc_c)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
-            hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), self.nx,
-                            self.nx)
-            opts["hess_lag"] = ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess],
+            if plane is not None:
+                hv, hcr, hcc = self._plane_hessian(rc, blocks, w,
+                                                   lam_g[n_base + n_clear:], planes)
+                values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
+            hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), nx_all,
+                            nx_all)
+            opts["hess_lag"] = ca.Function("nlp_hess_l", [x_all, p, lam_f, lam_g], [hess],
                                            ["x", "p", "lam_f", "lam_g"],
                                            ["triu_hess_gamma_x_x"])
         half = self.half_range
         nc = 0 if loc_c is None else loc_c["g"].numel_out(0)
+        nc += pl.ROWS * len(planes)
         plane = [] if self.plane is None else [self.plane.rhs / self.length_m]
         lbg = np.concatenate([np.zeros(m * neq),
                               np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),
@@ -588,15 +687,15 @@ class Loop2Problem:
                               np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m), plane,
                               np.full(m * nc, np.inf)])
         assert lbg.size == g.numel() == m * (neq + 2 + nc) + n_lin
-        spec = {"x": x, "p": p, "f": f, "g": g}
+        spec = {"x": x_all, "p": p, "f": f, "g": g}
         name = f"loop2_{self.structure.name}" + ("" if which is None else "_rows")
         solver = ca.nlpsol(name, "ipopt", spec, opts)
-        self._specs[which] = (spec, opts)
+        self._specs[(which, planes) if planes else which] = (spec, opts)
         link_sym = ca.MX.sym("links", 2 * n)
         tau2, qd2, ci = loc["terms"].map(m, shared, [True, True, True])(
             rc, blocks, data, 1.0, link_sym, ca.DM(self.task_inputs))
         size = self._size(x[:nr])
-        terms = ca.Function("terms", [x, link_sym], [
+        terms = ca.Function("terms", [x_all, link_sym], [
             tau2, size, qd2, ci / m, self._objective(tau2, size, qd2, ci)])
         return solver, terms, lbg, ubg
 

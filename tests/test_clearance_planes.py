@@ -1,0 +1,130 @@
+"""The separating planes of the active self-collision pairs (kinematics/planes.py): their
+feasible set against the exact segment distance (synth_cli.bodies.distance, which equals
+Coal: test_bodies_coal.py), their derivatives against central finite differences, and the
+NLP that carries them against CasADi's own derivatives."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from synth_cli.bodies import BodySettings, distance
+from synth_cli.kinematics import NominalLinks, examples
+from synth_cli.kinematics.planes import PLANE_SLACK_M, plane_rows, plane_start
+from synth_cli.task import build_trajectory, load_task
+
+TASKS = Path(__file__).resolve().parent.parent / "tasks"
+RADII = np.array([0.03, 0.05])
+SAFETY = 0.02
+
+
+def _pair(rng, k):
+    p = rng.uniform(-0.5, 0.5, (2, 2, 3))  # (body, end, xyz)
+    if k % 5 == 0:  # parallel
+        p[1, 1] = p[1, 0] + 0.6 * (p[0, 1] - p[0, 0])
+    if k % 5 == 1:  # crossing or nearly: distance near zero
+        mid = (p[0, 0] + p[0, 1]) / 2
+        p[1, 1] = 2 * mid - p[1, 0] + rng.normal(scale=1e-3, size=3)
+    if k % 5 == 2:  # a point-like segment
+        p[1, 1] = p[1, 0] + rng.uniform(-1e-4, 1e-4, 3)
+    return p
+
+
+def _rows_function():
+    ends = ca.SX.sym("e", 12)
+    w = ca.SX.sym("w", 4)
+    bodies = [(ends[:3], ends[3:6]), (ends[6:9], ends[9:])]
+    g = plane_rows(bodies, [(0, 1)], RADII, SAFETY, w)
+    return ends, w, g
+
+
+def test_plane_feasible_exactly_where_the_segments_clear():
+    """For fixed segments the rows are linear in (n, c) and |n| <= 1 is a ball, so
+    max t s.t. every row but the norm >= t is a convex problem: IPOPT finds its optimum,
+    which is half the exact distance minus the radii and the required gap, so the rows
+    are feasible exactly when the segments clear (the initial plane from the closest points
+    attains it where the segments are apart); 60 random pairs, parallel, crossing and
+    point-like ones among them, both signs."""
+    ends, w, g = _rows_function()
+    t = ca.SX.sym("t")
+    need = RADII.sum() + SAFETY + PLANE_SLACK_M
+    rng = np.random.default_rng(7)
+    signs = set()
+    nlp = {"x": ca.vertcat(w, t), "f": -t, "g": ca.vertcat(g[:4] - t, g[4]), "p": ends}
+    solver = ca.nlpsol("s", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False,
+                                           "ipopt.sb": "yes", "ipopt.tol": 1e-12})
+    for k in range(60):
+        p = _pair(rng, k)
+        exact = float(distance.segment_segment(*p[0], *p[1]))
+        pe = np.concatenate([p[0, 0], p[0, 1], p[1, 0], p[1, 1]])
+        w0 = plane_start(p[:, 0][None], p[:, 1][None], [(0, 1)], RADII, SAFETY)[0]
+        sol = solver(x0=np.r_[w0, 0.0], p=pe, lbg=0, ubg=np.inf)
+        best = float(sol["x"][4])
+        assert abs(best - (exact - need) / 2) < 1e-7, (k, best, exact)
+        signs.add(exact > need)
+        g0 = np.asarray(ca.Function("g", [ends, w], [g])(pe, w0)).ravel()
+        assert abs(g0[4]) < 1e-12  # |n| = 1
+        if exact > 1e-6:
+            # each segment's nearer end has the slack, the other end at least as much
+            np.testing.assert_allclose([g0[:2].min(), g0[2:4].min()], (exact - need) / 2,
+                                       atol=1e-12)
+    assert signs == {True, False}
+
+
+def test_plane_rows_derivatives_against_finite_differences():
+    """Jacobian (in the endpoints and (n, c)) and the Hessian of a weighted sum against
+    central differences of the rows and of the Jacobian."""
+    ends, w, g = _rows_function()
+    z = ca.vertcat(ends, w)
+    lam = ca.SX.sym("lam", 5)
+    f = ca.Function("f", [z, lam], [g, ca.jacobian(g, z), ca.hessian(ca.dot(lam, g), z)[0]])
+    rng = np.random.default_rng(3)
+    h = 1e-6
+    for _ in range(20):
+        x, mult = rng.normal(size=16), rng.normal(size=5)
+        _, jac, hess = (np.array(v.full()) for v in f(x, mult))
+        fd = np.stack([(np.asarray(f(x + h * e, mult)[0]) - np.asarray(f(x - h * e, mult)[0]))
+                       .ravel() / (2 * h) for e in np.eye(16)], axis=1)
+        np.testing.assert_allclose(jac, fd, atol=1e-7)
+        fd2 = np.stack([(mult @ np.array(f(x + h * e, mult)[1].full())
+                         - mult @ np.array(f(x - h * e, mult)[1].full())) / (2 * h)
+                        for e in np.eye(16)], axis=1)
+        np.testing.assert_allclose(hess, fd2, atol=1e-6)
+
+
+def test_nlp_with_planes_derivatives_and_layout():
+    """The NLP with the planes of every self-collision pair (`nlp_rows`): jac_g and the
+    Hessian equal CasADi's own derivatives of the same NLP; its x is the NLP's x followed by
+    4 variables per pair and keypoint; the planes start on the closest points."""
+    from synth_cli.kinematics.nlp import Loop2Problem
+    task = load_task(TASKS / "planar_pick_place.yaml")
+    task = dataclasses.replace(task, bodies=BodySettings(link_radius_m=0.02))
+    problem = Loop2Problem(examples.planar_rrr(), task, build_trajectory(task))
+    pairs = len(problem.plane_pairs)
+    assert pairs and problem.n_clearance >= pairs
+    cols = tuple(range(problem.n_clearance))
+    solver, lbg, ubg, planes = problem.nlp_rows(cols)
+    assert planes == tuple(range(pairs))
+    nw = 4 * pairs * problem.m
+    assert solver.size_in("x0")[0] == problem.nx + nw
+    assert solver.size_out("g")[0] == lbg.size == ubg.size
+    spec, _ = problem._specs[(cols[pairs:], planes)]
+    reference = ca.nlpsol("reference", "ipopt", spec, {"expand": True, "calc_lam_p": False})
+    rng = np.random.default_rng(4)
+    x = rng.normal(size=problem.nx) * 0.5
+    x = np.concatenate([x, problem.plane_x0(x, planes)])
+    assert x.size == problem.nx + nw
+    p = np.concatenate([[1.0], NominalLinks().vector(problem.n)])
+    lam_g = rng.normal(size=lbg.size)
+    for name, args in (("nlp_grad_f", (x, p)), ("nlp_jac_g", (x, p)),
+                       ("nlp_hess_l", (x, p, 0.7, lam_g))):
+        ours = solver.get_function(name)(*args)
+        theirs = reference.get_function(name)(*args)
+        ours = ours if isinstance(ours, tuple) else (ours,)
+        theirs = theirs if isinstance(theirs, tuple) else (theirs,)
+        for a, b in zip(ours, theirs):
+            a, b = np.array(ca.DM(a).full()), np.array(ca.DM(b).full())
+            np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-10 * np.abs(b).max())

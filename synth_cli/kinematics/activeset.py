@@ -27,11 +27,15 @@ clearance row of the full NLP holds at it:
    (the set only grows), and the NLP with only the active rows (`Loop2Problem.nlp_rows`,
    built once per set) is solved again from the start (collision-free at the keypoints:
    screened); back to 2, at most ROUNDS times; then once more with every row (the full NLP,
-   `Loop2Problem.nlp`), whose IPOPT status is the start's. In `nlp_rows` an active
-   self-collision pair is a separating plane per keypoint (kinematics/planes.py: the same
-   feasible set, smooth; its variables start at the closest points and are dropped from the
-   result), not the kinked distance row: from 2-5 of 8 starts of the costly SCARA structures
-   the solve with rows ran into the iteration cap at those kinks.
+   `Loop2Problem.nlp`), whose IPOPT status is the start's. In `nlp_rows` an active pair of
+   bodies, or of a body and a box obstacle, is a separating plane per keypoint
+   (kinematics/separation.py: exact and smooth; its variables start at the closest points and
+   are dropped from the result), not the kinked distance row or the conservative ball cover:
+   with those rows the solve ran into the iteration cap from 2-5 of 8 starts of the costly
+   SCARA structures (the line search stalled at the kinks). The rows of a pair that was a
+   plane count as holding in 2 (the plane is exact and PLANE_SLACK_M covers IPOPT's
+   tolerance), so such a result is a KKT point of the full NLP with the planes in place of
+   those rows.
 A step that does not converge ends the start with its status. From the start, not from the
 colliding result: from there IPOPT pushed each keypoint out on its nearest side, so the links
 passed through each other between keypoints (every such optimum failed the full-trajectory
@@ -93,7 +97,7 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
         nonlocal its, seconds, steps
         t0 = time.perf_counter()
         lx, ux = lbx, ubx
-        if planes:  # the planes' variables follow x (kinematics/planes.py)
+        if planes:  # the planes' variables follow x (kinematics/separation.py)
             w0 = problem.plane_x0(x, planes)
             x = np.concatenate([x, w0])
             n_only = np.tile(np.r_[1.0, 1.0, 1.0, np.inf], w0.size // 4)
@@ -116,6 +120,7 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
     else:
         free, _, lbg, ubg = problem.nlp_free  # built first: the others only when needed
         status, x, f = step(problem.warm_solver_free if warm else free, x0, lbg, ubg)
+        planes = ()
     if not nc:
         return Run(status, its, seconds, f, x, steps, 0)
     tol = problem.task.solver.constr_viol_tol
@@ -125,7 +130,10 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
             break
         values = np.asarray(problem.clearance_values(x)).ravel()
         near = (~(values >= threshold)).reshape(problem.m, nc).any(axis=0)
-        if np.all(values >= -tol):  # every row holds at the keypoints (NaN does not)
+        # the rows of the pairs that were planes hold (the planes are exact, and their slack
+        # covers IPOPT's tolerance), also where a box's ball cover is conservative
+        planar = np.tile(np.isin(problem.plane_unit_of_row, planes), problem.m)
+        if np.all((values >= -tol) | planar):  # every row holds at the keypoints (not NaN)
             # a pair left out may pass through its partner between keypoints
             close = _trajectory_pairs(problem, kin, x)
             extra = np.array([lab in close for lab in problem.clearance_labels]) & ~active

@@ -16,6 +16,9 @@ vanish or jump much near the feasible boundary):
   Conservative by at most the radius increase; the full-trajectory check is exact.
 - floor and the installation space: a capsule lies in a convex set exactly when both end
   balls do: linear (floor, box) or quadratic (cylinder wall) in the endpoints, exact.
+These rows decide which pairs are active (kinematics/activeset.py) and form the full NLP;
+in the NLP of an active set a pair of bodies or a body and a box is a separating plane
+instead (kinematics/separation.py: exact and without kinks).
 """
 
 from __future__ import annotations

@@ -26,6 +26,7 @@ import casadi as ca
 import numpy as np
 
 from ..bodies import RobotBodies
+from ..bodies.shapes import ShapeKind
 from ..chain import Placement, is_joint_marker
 from ..dof import TaskDoF
 from ..errors import ConfigError
@@ -33,7 +34,7 @@ from ..structures import Structure
 from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
-from . import planes as pl
+from . import separation as pl
 from .clearance import ACTIVATION_BAND_M, NLP_MARGIN_M, capsule_ends, clearance_rows, self_rows
 from .kernels import kernels
 from .nominal import NominalLinks, nominal_delta
@@ -43,8 +44,9 @@ from .toolframe import UP, heading_axis, tool_placement
 CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction of the limit
 JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the limits
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
-# the active self-collision pairs as separating planes (kinematics/planes.py), not as rows
-PLANES = True
+# the kinds of active pairs that are separating planes (kinematics/separation.py), not rows:
+# body-body ("self") and body-box obstacle ("box")
+PLANES = frozenset({"self", "box"})
 MAX_ROW_SETS = 8  # NLPs with a subset of the clearance rows kept per problem (`nlp_rows`)
 LENGTH_KEYS = ("a", "b", "d")
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
@@ -488,17 +490,17 @@ class Loop2Problem:
 
     def nlp_rows(self, cols: tuple[int, ...], warm: bool = False):
         """(solver, lbg, ubg, planes) of the NLP with only the clearance rows `cols` of every
-        keypoint (indices into a keypoint's rows; built once per set and kept). The
-        self-collision rows among them are separating planes (kinematics/planes.py) when
-        PLANES is on: `planes` lists them (indices into `plane_pairs`), and the solver's x
-        is x (nx) followed by their variables (`plane_x0`)."""
+        keypoint (indices into a keypoint's rows; built once per set and kept). The rows
+        of a pair of a kind in PLANES are its separating plane (kinematics/separation.py):
+        `planes` lists those pairs (indices into `plane_units`), and the solver's x is x
+        (nx) followed by their variables (`plane_x0`)."""
         key = (tuple(int(c) for c in cols), warm)
         if key not in self._subsets:
             if len(self._subsets) >= 2 * MAX_ROW_SETS:
                 self._subsets.clear()
-            npair = len(self.plane_pairs) if PLANES else 0
-            planes = tuple(c for c in key[0] if c < npair)
-            rows = tuple(c for c in key[0] if c >= npair)
+            unit = self.plane_unit_of_row
+            planes = tuple(sorted({int(unit[c]) for c in key[0] if unit[c] >= 0}))
+            rows = tuple(c for c in key[0] if unit[c] < 0)
             solver, _, lbg, ubg = self._build(rows, planes)
             if warm:
                 spec, opts = self._specs[(rows, planes) if planes else rows]
@@ -507,11 +509,22 @@ class Loop2Problem:
             self._subsets[key] = (solver, lbg, ubg, planes)
         return self._subsets[key]
 
-    @property
-    def plane_pairs(self) -> list[tuple[int, int]]:
-        """The self-collision pairs (body indices) in the order of their rows, which are the
-        first rows of a keypoint's clearance rows."""
-        return self_rows(self.bodies, self.environment)
+    @cached_property
+    def plane_units(self) -> list[tuple]:
+        """The pairs that can be separating planes (`planes.plane_rows`): ("self", i, k)
+        per self-collision pair with a row, ("box", i, obstacle) per body and box obstacle."""
+        units = [("self", i, k) for i, k in self_rows(self.bodies, self.environment)]
+        return units + [("box", i, ob) for ob in self.environment.obstacles
+                        if ob.kind is ShapeKind.BOX for i in range(len(self.bodies.bodies))]
+
+    @cached_property
+    def plane_unit_of_row(self) -> np.ndarray:
+        """Per clearance row of a keypoint: the index in `plane_units` of its pair when that
+        pair's kind is in PLANES, else -1."""
+        names = self.bodies.names
+        label = {(names[u[1]], names[u[2]] if u[0] == "self" else f"obstacle {u[2].name}"): j
+                 for j, u in enumerate(self.plane_units) if u[0] in PLANES}
+        return np.array([label.get(lab, -1) for lab in self.clearance_labels], dtype=int)
 
     def plane_x0(self, x: np.ndarray, planes: tuple[int, ...]) -> np.ndarray:
         """The plane variables (M * 4 len(planes), keypoint-major) from the closest points of
@@ -521,8 +534,8 @@ class Loop2Problem:
         nrc = self.chain.n_rho + self.n
         pts = np.asarray(self._capsule_points(x[:nrc], np.reshape(
             x[nrc:self.nx], (self.m, 4 * self.n)).T)).T.reshape(self.m, 2, -1, 3)
-        pairs = [self.plane_pairs[j] for j in planes]
-        return pl.plane_start(pts[:, 0], pts[:, 1], pairs, self.bodies.radii,
+        units = [self.plane_units[j] for j in planes]
+        return pl.plane_start(pts[:, 0], pts[:, 1], units, self.bodies.radii,
                               self.environment.safety_distance_m + NLP_MARGIN_M).ravel()
 
     @cached_property
@@ -544,7 +557,7 @@ class Loop2Problem:
         if planes not in self._plane_fns:
             rc, blk, _, _ = self._clearance_sx
             w = ca.SX.sym("w", pl.VARIABLES * len(planes))
-            g = pl.plane_rows(self._clearance_ends, [self.plane_pairs[j] for j in planes],
+            g = pl.plane_rows(self._clearance_ends, [self.plane_units[j] for j in planes],
                               self.bodies.radii,
                               self.environment.safety_distance_m + NLP_MARGIN_M, w)
             zw, lam = ca.vertcat(rc, blk, w), ca.SX.sym("lam", g.numel())
@@ -677,7 +690,7 @@ class Loop2Problem:
                                            ["triu_hess_gamma_x_x"])
         half = self.half_range
         nc = 0 if loc_c is None else loc_c["g"].numel_out(0)
-        nc += pl.ROWS * len(planes)
+        nc += sum(pl.unit_rows(self.plane_units[j]) for j in planes)
         plane = [] if self.plane is None else [self.plane.rhs / self.length_m]
         lbg = np.concatenate([np.zeros(m * neq),
                               np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),

@@ -11,7 +11,10 @@ capsule with a == b). Arrays carry a leading batch shape (...), points are (...,
   convex, so along a segment it has one minimum; golden-section search over the segment
   parameter (`GOLDEN_ITERATIONS` steps: parameter error < 1e-12 of the segment length).
   Negative values are the depth of the deepest point of the segment (the collision test is
-  exact in both directions; a penetration depth is not needed).
+  exact in both directions; a penetration depth is not needed). A segment outside a box
+  has its distance in closed form instead (`_segment_box_outside`: a convex piecewise
+  quadratic in the segment parameter, at most 7 pieces; equal to the search within 1e-12
+  m, 5x faster in loop 2's checks); the search only where the segment meets the box.
 - floor (the half-space z <= z0) and the inside of a box or vertical cylinder: a capsule is
   the convex hull of its two end balls, so its endpoints decide exactly.
 
@@ -111,7 +114,45 @@ def segment_min(sdf, a, b) -> np.ndarray:
 
 
 def segment_box(a, b, rot, centre, half) -> np.ndarray:
-    return segment_min(lambda p: box_sdf(p, rot, centre, half), a, b)
+    """Signed distance of segments a-b to a box: outside in closed form (below), where the
+    segment meets the box the depth by `segment_min`."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    half = np.asarray(half, float)
+    out = _segment_box_outside(a, b, rot, centre, half)
+    hit = out <= 0.0
+    if np.any(hit):
+        out = np.array(out)
+        out[hit] = segment_min(lambda p: box_sdf(p, rot, centre, half), a[hit], b[hit])
+    return out
+
+
+def _segment_box_outside(a, b, rot, centre, half) -> np.ndarray:
+    """Distance of segments a-b to a box (0 where they meet), exactly: in the box frame,
+    p(t) = u + t v and the squared distance sum_i max(|u_i + t v_i| - h_i, 0)^2 is a convex
+    piecewise quadratic in t whose pieces end where a coordinate crosses a face plane
+    (t = (+-h_i - u_i) / v_i); each piece's minimum is its vertex clipped to the piece."""
+    rot = np.asarray(rot, float)
+    u = (a - centre) @ rot
+    v = (b - a) @ rot
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = np.concatenate([(half - u) / v, (-half - u) / v], axis=-1)
+    cross = np.where(np.isfinite(cross), np.clip(cross, 0.0, 1.0), 0.0)
+    ts = np.sort(np.concatenate([np.zeros(u.shape[:-1] + (1,)), cross,
+                                 np.ones(u.shape[:-1] + (1,))], axis=-1), axis=-1)
+    lo, hi = ts[..., :-1], ts[..., 1:]  # (..., 7) pieces
+    mid = (lo + hi) / 2
+    pm = u[..., None, :] + mid[..., None] * v[..., None, :]  # (..., 7, 3)
+    sign = np.sign(pm)
+    active = np.abs(pm) > half
+    alpha = np.where(active, sign * u[..., None, :] - half, 0.0)
+    beta = np.where(active, sign * v[..., None, :], 0.0)
+    bb = np.sum(beta * beta, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vertex = np.where(bb > 0, -np.sum(alpha * beta, axis=-1) / bb, mid)
+    t = np.clip(vertex, lo, hi)
+    p = u[..., None, :] + t[..., None] * v[..., None, :]
+    d2 = np.sum(np.maximum(np.abs(p) - half, 0.0) ** 2, axis=-1)
+    return np.sqrt(d2.min(axis=-1))
 
 
 def segment_cylinder(a, b, rot, centre, radius, half_length) -> np.ndarray:

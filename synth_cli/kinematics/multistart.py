@@ -46,7 +46,7 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
     IPOPT starts from their solutions only; `rng` is used only when none of them converges
     (then the random multistart runs as without warm starts). `carry`: see CARRY_ROWS."""
     t0 = time.perf_counter()
-    rng_state, carried = rng.bit_generator.state, []
+    rng_state, carried = None if rng is None else rng.bit_generator.state, []
     carry = CARRY_ROWS if carry is None else carry
     traj = trajectory if trajectory is not None else build_trajectory(task)
     problem, kin, build_s = cached_problem(structure, task, traj)
@@ -55,8 +55,10 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
 
     def result(status, reason, candidates=(), records=()):
         if status is ResultStatus.INFEASIBLE and any(carried):
-            again = np.random.Generator(type(rng.bit_generator)())
-            again.bit_generator.state = rng_state
+            again = None
+            if rng is not None:  # the same starts
+                again = np.random.Generator(type(rng.bit_generator)())
+                again.bit_generator.state = rng_state
             res = synthesize(structure, task, again, trajectory=traj, links=links,
                              warm_start=warm_start, carry=False)
             return dataclasses.replace(res, build_time_s=build_s,

@@ -1,7 +1,7 @@
 """The robot's bodies and every distance computed with them (one owner: loop 2, loop 3, the
 results, the plots and the URDF export use this package)."""
 
-from .robot import Body, BodyKind, Clearances, RobotBodies, frames_at, place_points, rest_origin
+from .robot import Body, BodyKind, Clearances, RobotBodies, frames_at, place_points
 from .budgets import PairGeometry, RadiusBudget, radius_budgets
 from .shapes import (BodySettings, Environment, InstallationSpace, Obstacle, ShapeKind,
                      SpaceKind)
@@ -10,4 +10,4 @@ from .design import DesignBodies, DesignBody, StoredSettings, design_bodies, sto
 __all__ = ["Body", "BodyKind", "BodySettings", "Clearances", "DesignBodies", "DesignBody",
            "Environment", "InstallationSpace", "Obstacle", "PairGeometry", "RobotBodies", "ShapeKind",
            "SpaceKind", "StoredSettings", "design_bodies", "frames_at", "place_points",
-           "RadiusBudget", "radius_budgets", "rest_origin", "stored_settings"]
+           "RadiusBudget", "radius_budgets", "stored_settings"]

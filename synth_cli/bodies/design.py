@@ -204,23 +204,22 @@ def carried_bodies(robot: RobotBodies, rho, radii=None) -> tuple[DesignBody, ...
     allf = np.concatenate([frames, t_ee[:, None]], axis=1)[0]
     out = []
     for k, body in enumerate(robot.bodies):
-        ends = ((body.frame_a, body.point_a, body.rest_a), (body.frame_b, body.point_b,
-                                                             body.rest_b))
-        link = min(min(f - 1 if rest else f, n) for f, _, rest in ends)
+        ends = ((body.frame_a, body.point_a), (body.frame_b, body.point_b))
+        link = min(min(f, n) for f, _ in ends)
         inv = np.linalg.inv(allf[link])
         local = [inv[:3, :3] @ w + inv[:3, 3] for w in place_points(body, allf)]
-        rigid = all(_rigid_on(robot.chain, f, p, rest, link) for f, p, rest in ends)
+        rigid = all(_rigid_on(robot.chain, f, p, link) for f, p in ends)
         out.append(DesignBody(body.name, body.kind.value, link, local[0], local[1],
                               float(radii[k]), "capsule", True, rigid))
     return tuple(out)
 
 
-def _rigid_on(chain, frame: int, point, rest: bool, link: int) -> bool:
-    """Whether `point` of `frame` (or of its rest frame) is fixed in the frame of `link` for
-    every q: the same frame, the end-effector frame on link n, a rest frame on the link
-    before, or a point on the axis of a revolute joint `frame` = link + 1."""
+def _rigid_on(chain, frame: int, point, link: int) -> bool:
+    """Whether `point` of `frame` is fixed in the frame of `link` for every q: the same
+    frame, the end-effector frame on link n, or a point on the axis of a revolute joint
+    `frame` = link + 1."""
     n = chain.n
-    if frame == link or (frame == n + 1 and link == n) or (rest and frame == link + 1):
+    if frame == link or (frame == n + 1 and link == n):
         return True
     return (frame == link + 1 and chain.joints[frame - 1].type is JointType.R
             and point[0] == 0.0 and point[1] == 0.0)

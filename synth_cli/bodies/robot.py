@@ -8,7 +8,7 @@ Bodies (every one a capsule for the distance computations; see `distance`):
   slides along z_{i+1} relative to link i, so this capsule changes length with q_{i+1}: it is
   the one body that is not rigid on a link. The URDF export (`design`) writes it as it is at
   q_{i+1} = 0 (loop 3's tube segment); there only it equals the exported geometry. (A rigid
-  alternative, ending at the rest origin of frame i+1 with `rest_b`, was measured to change
+  alternative, ending where the axis z_{i+1} passes closest to O_i, was measured to change
   loop 2's outcomes, e.g. 4 of 10 planar structures at IPOPT's iteration cap: not adopted.)
 - tool: a capsule on link n from O_n to the tool point with its own radius (optional).
 - payload: a sphere at the payload's centre of mass (optional).
@@ -63,32 +63,15 @@ class Body:
     frame_b: int
     point_b: tuple[float, float, float]
     length_m: float = 0.0  # drive housing length (the cylinder); 0 for the others
-    rest_a: bool = False  # point_a is in the rest frame of frame_a (see `rest_origin`)
-    rest_b: bool = False
-
-
-def rest_origin(frame, previous, dot=None):
-    """Origin of the rest frame of a prismatic joint's frame k: frame k slid along its z axis
-    to the point of that axis closest to O_{k-1} (the origin of `previous`, frame k-1). It is
-    fixed on link k-1 for every q_k, and the same in any joint coordinates (numpy (..., 4, 4),
-    or CasADi 4 x 4 with dot: the backend's dot product of 3-vectors)."""
-    if dot is not None:
-        o, z = frame[:3, 3], frame[:3, 2]
-        return o + dot(previous[:3, 3] - o, z) * z
-    o, z = frame[..., :3, 3], frame[..., :3, 2]
-    s = np.einsum("...i,...i->...", previous[..., :3, 3] - o, z)
-    return o + s[..., None] * z
 
 
 def place_points(body: Body, allf) -> tuple[np.ndarray, np.ndarray]:
     """World endpoints of one body from the frames (n + 2, 4, 4) of one configuration (the
     base and link frames, then the end-effector frame)."""
     out = []
-    for fi, pt, rest in ((body.frame_a, body.point_a, body.rest_a),
-                         (body.frame_b, body.point_b, body.rest_b)):
+    for fi, pt in ((body.frame_a, body.point_a), (body.frame_b, body.point_b)):
         f = allf[fi]
-        origin = rest_origin(f, allf[fi - 1]) if rest else f[:3, 3]
-        out.append(f[:3, :3] @ np.asarray(pt, float) + origin)
+        out.append(f[:3, :3] @ np.asarray(pt, float) + f[:3, 3])
     return out[0], out[1]
 
 
@@ -169,19 +152,15 @@ class RobotBodies:
         end-effector frames (S, 4, 4)."""
         allf = np.concatenate([np.asarray(frames, float),
                                np.asarray(t_ee, float)[:, None]], axis=1)
-        def place(fi, pts, rest):
+
+        def place(fi, pts):
             f = allf[:, fi]  # (S, nb, 4, 4)
-            origin = f[..., :3, 3]
-            if any(rest):
-                prev = allf[:, [max(k - 1, 0) for k in fi]]
-                origin = np.where(np.array(rest)[:, None], rest_origin(f, prev), origin)
-            return np.einsum("sbij,bj->sbi", f[..., :3, :3], pts) + origin
+            return np.einsum("sbij,bj->sbi", f[..., :3, :3], pts) + f[..., :3, 3]
         fa = [b.frame_a for b in self.bodies]
         fb = [b.frame_b for b in self.bodies]
         pa = np.array([b.point_a for b in self.bodies]).reshape(-1, 3)
         pb = np.array([b.point_b for b in self.bodies]).reshape(-1, 3)
-        return (place(fa, pa, [b.rest_a for b in self.bodies]),
-                place(fb, pb, [b.rest_b for b in self.bodies]))
+        return place(fa, pa), place(fb, pb)
 
     def clearances(self, a: np.ndarray, b: np.ndarray, env: Environment | None,
                    radii: np.ndarray | None = None) -> "Clearances":
@@ -285,5 +264,4 @@ def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
     return fr, ee
 
 
-__all__ = ["Body", "BodyKind", "Clearances", "RobotBodies", "frames_at", "place_points",
-           "rest_origin"]
+__all__ = ["Body", "BodyKind", "Clearances", "RobotBodies", "frames_at", "place_points"]

@@ -26,7 +26,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..bodies import RobotBodies, rest_origin
+from ..bodies import RobotBodies
 from ..bodies.shapes import Environment, ShapeKind, SpaceKind
 
 COVER_POINTS = 5
@@ -93,13 +93,11 @@ def capsule_ends(bodies: RobotBodies, frames, t_ee) -> list[tuple]:
     """Per body its world endpoints (a, b) (SX 3 each) from the `ChainModel.fk` output."""
     allf = [frames[:, 4 * k:4 * k + 4] for k in range(frames.shape[1] // 4)] + [t_ee]
 
-    def point(fi, pt, rest):
+    def point(fi, pt):
         f = allf[fi]
-        origin = rest_origin(f, allf[fi - 1], ca.dot) if rest else f[:3, 3]
-        return f[:3, :3] @ ca.DM(pt) + origin
+        return f[:3, :3] @ ca.DM(pt) + f[:3, 3]
 
-    return [(point(b.frame_a, b.point_a, b.rest_a), point(b.frame_b, b.point_b, b.rest_b))
-            for b in bodies.bodies]
+    return [(point(b.frame_a, b.point_a), point(b.frame_b, b.point_b)) for b in bodies.bodies]
 
 
 def self_rows(bodies: RobotBodies, env: Environment) -> list[tuple[int, int]]:

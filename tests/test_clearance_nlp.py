@@ -19,6 +19,7 @@ from synth_cli.kinematics.clearance import (COVER_POINTS, NLP_MARGIN_M, SEGMENT_
                                             segment_segment_sq)
 from synth_cli.symbolic import build_model
 from tests.chains import random_chain
+from tests.nlp_reference import assert_same_derivatives, reference_solver
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 
@@ -190,17 +191,10 @@ def test_nlp_derivatives_with_an_environment():
     assert problem.n_clearance > 0
     solver, *_ = problem.nlp
     spec, _ = problem._spec
-    reference = ca.nlpsol("reference", "ipopt", spec, {"expand": True, "calc_lam_p": False})
     rng = np.random.default_rng(3)
     ng = solver.size_out("g")[0]
     x = rng.normal(size=problem.nx) * 0.5
     p = np.concatenate([[1.0], NominalLinks().vector(problem.n)])
     lam_g = rng.normal(size=ng)
-    for name, args in (("nlp_jac_g", (x, p)), ("nlp_hess_l", (x, p, 0.7, lam_g))):
-        ours = solver.get_function(name)(*args)
-        theirs = reference.get_function(name)(*args)
-        ours = ours if isinstance(ours, tuple) else (ours,)
-        theirs = theirs if isinstance(theirs, tuple) else (theirs,)
-        for a, b in zip(ours, theirs):
-            a, b = np.array(ca.DM(a).full()), np.array(ca.DM(b).full())
-            np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-10 * np.abs(b).max())
+    assert_same_derivatives(solver, reference_solver(spec), x, p, lam_g,
+                            ("nlp_jac_g", "nlp_hess_l"))

@@ -16,6 +16,7 @@ from synth_cli.kinematics import NominalLinks, examples
 from synth_cli.kinematics.separation import (PLANE_SLACK_M, box_corners, plane_rows,
                                              plane_start)
 from synth_cli.task import build_trajectory, load_task
+from tests.nlp_reference import assert_same_derivatives, reference_solver
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 RADII = np.array([0.03, 0.05])
@@ -158,19 +159,10 @@ def test_nlp_with_planes_derivatives_and_layout():
     assert solver.size_in("x0")[0] == problem.nx + nw
     assert solver.size_out("g")[0] == lbg.size == ubg.size
     spec, _ = problem._specs[(rows, planes)]
-    reference = ca.nlpsol("reference", "ipopt", spec, {"expand": True, "calc_lam_p": False})
     rng = np.random.default_rng(4)
     x = rng.normal(size=problem.nx) * 0.5
     x = np.concatenate([x, problem.plane_x0(x, planes)])
     assert x.size == problem.nx + nw
     p = np.concatenate([[1.0], NominalLinks().vector(problem.n)])
     lam_g = rng.normal(size=lbg.size)
-    for name, args in (("nlp_grad_f", (x, p)), ("nlp_jac_g", (x, p)),
-                       ("nlp_hess_l", (x, p, 0.7, lam_g))):
-        ours = solver.get_function(name)(*args)
-        theirs = reference.get_function(name)(*args)
-        ours = ours if isinstance(ours, tuple) else (ours,)
-        theirs = theirs if isinstance(theirs, tuple) else (theirs,)
-        for a, b in zip(ours, theirs):
-            a, b = np.array(ca.DM(a).full()), np.array(ca.DM(b).full())
-            np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-10 * np.abs(b).max())
+    assert_same_derivatives(solver, reference_solver(spec), x, p, lam_g)

@@ -15,6 +15,7 @@ import pytest
 from synth_cli.kinematics import NominalLinks, examples
 from synth_cli.kinematics.nlp import Loop2Problem, determinant
 from synth_cli.task import build_trajectory, load_task
+from tests.nlp_reference import assert_same_derivatives, reference_solver
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 CASES = {"planar": ("planar_pick_place.yaml", examples.planar_rrr),
@@ -30,10 +31,6 @@ def test_determinant_equals_numpy(n):
     for _ in range(5):
         m = rng.normal(size=(n, n))
         assert float(f(m)) == pytest.approx(np.linalg.det(m), rel=1e-12, abs=1e-12)
-
-
-def _dense(value) -> np.ndarray:
-    return np.array(ca.DM(value).full())
 
 
 WEIGHTS = {"condition": 0.3, "joint_velocity": 0.2, "size": 0.0}
@@ -54,23 +51,14 @@ def test_nlp_derivatives_equal_casadi_ad(case, weights):
     problem = Loop2Problem(make(), task, build_trajectory(task))
     solver, *_ = problem.nlp
     spec, _ = problem._spec
-    reference = ca.nlpsol("reference", "ipopt", spec, {"expand": True, "calc_lam_p": False})
+    reference = reference_solver(spec)
     rng = np.random.default_rng(7)
     ng = solver.size_out("g")[0]
     for sign in (1.0, -1.0):
         x = rng.normal(size=problem.nx) * 0.5
         p = np.concatenate([[sign], NominalLinks(3.0, 0.7).vector(problem.n)])
         lam_g = rng.normal(size=ng)
-        for name, args in (("nlp_grad_f", (x, p)), ("nlp_jac_g", (x, p)),
-                           ("nlp_hess_l", (x, p, 0.7, lam_g))):
-            ours = solver.get_function(name)(*args)
-            theirs = reference.get_function(name)(*args)
-            ours = ours if isinstance(ours, tuple) else (ours,)
-            theirs = theirs if isinstance(theirs, tuple) else (theirs,)
-            for a, b in zip(ours, theirs):
-                a, b = _dense(a), _dense(b)
-                assert a.shape == b.shape
-                np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-10 * np.abs(b).max())
+        assert_same_derivatives(solver, reference, x, p, lam_g)
 
 
 @pytest.mark.parametrize(("case", "weights"), [("planar", WEIGHTS), ("scara", None),

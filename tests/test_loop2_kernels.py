@@ -60,15 +60,12 @@ def test_keypoint_functions_depend_on_the_chain_only(case):
         assert a._local[name].serialize() == b._local[name].serialize(), name
 
 
-@needs_cc
-def test_compiled_kernels_equal_the_virtual_machine_bit_for_bit(tmp_path):
-    task = _task("scara_pick_place.yaml")
-    problem = Loop2Problem(examples.scara_rrpr(), task, build_trajectory(task))
-    local = problem._local
-    compiled = kernels.kernels("scara", local, "compile", CodeCache(tmp_path))
-    rng = np.random.default_rng(11)
+def _assert_bit_equal(problem, compiled, seed: int) -> None:
+    """Every compiled keypoint function is compiled code and returns exactly the virtual
+    machine's values on 5 random inputs (random sign and task inputs)."""
+    rng = np.random.default_rng(seed)
     for name in kernels.COMPILED:
-        f, c = local[name], compiled[name]
+        f, c = problem._local[name], compiled[name]
         assert c is not f and c.class_name() != f.class_name()
         for _ in range(5):
             args = [rng.uniform(-1.5, 1.5, f.size_in(i)) for i in range(f.n_in())]
@@ -76,6 +73,15 @@ def test_compiled_kernels_equal_the_virtual_machine_bit_for_bit(tmp_path):
             args[5] = problem.task_inputs * rng.uniform(0.5, 1.5, problem.task_inputs.size)
             for x, y in zip(f.call(args), c.call(args)):
                 assert np.array_equal(np.asarray(x.nonzeros()), np.asarray(y.nonzeros()))
+
+
+@needs_cc
+def test_compiled_kernels_equal_the_virtual_machine_bit_for_bit(tmp_path):
+    task = _task("scara_pick_place.yaml")
+    problem = Loop2Problem(examples.scara_rrpr(), task, build_trajectory(task))
+    local = problem._local
+    compiled = kernels.kernels("scara", local, "compile", CodeCache(tmp_path))
+    _assert_bit_equal(problem, compiled, 11)
     # in the cache: the next process only loads them
     assert all(c.name() for c in kernels.kernels("scara", local, "cached",
                                                  CodeCache(tmp_path)).values())
@@ -103,16 +109,7 @@ def test_quick_mode_compiles_big_chains_at_O0_bit_for_bit_and_prefers_O1(tmp_pat
     assert sorted(p.name.split("_")[2] for p in tmp_path.glob("scara_*.so")) == \
         ["hess", "jac"]
     assert all("_quick_" in p.name for p in tmp_path.glob("scara_*.so"))
-    rng = np.random.default_rng(5)
-    for name in kernels.COMPILED:
-        f, c = local[name], quick[name]
-        assert c is not f and c.class_name() != f.class_name()
-        for _ in range(5):
-            args = [rng.uniform(-1.5, 1.5, f.size_in(i)) for i in range(f.n_in())]
-            args[3] = np.array([rng.choice([-1.0, 1.0])])
-            args[5] = problem.task_inputs * rng.uniform(0.5, 1.5, problem.task_inputs.size)
-            for x, y in zip(f.call(args), c.call(args)):
-                assert np.array_equal(np.asarray(x.nonzeros()), np.asarray(y.nonzeros()))
+    _assert_bit_equal(problem, quick, 5)
     # `cached` now loads the -O0 entries; after an -O1 build every mode loads -O1
     monkeypatch.setattr(kernels, "QUICK_MIN_INSTRUCTIONS", 10**9)
     loaded = kernels.kernels("scara", local, "cached", cache)

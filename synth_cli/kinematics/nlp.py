@@ -20,7 +20,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 
 import casadi as ca
 import numpy as np
@@ -399,25 +399,29 @@ class Loop2Problem:
         loc = self._clearance_local
         return 0 if loc is None else loc["g"].numel_out(0)
 
-    def _clearance_block(self, rc, blocks, row0: int, loc):
-        """(g_c (M nc), Jacobian values, rows, cols) of the mapped clearance block of `loc`
-        (`_clearance_functions`), its rows starting at row0 of g."""
+    def _mapped_block(self, loc, args, row0: int, columns):
+        """(g (M nc), Jacobian values, rows, cols) of keypoint functions `loc` (a clearance or
+        plane set: "g", "jac", "hess") mapped over the keypoints with `args` (the first
+        shared, the others one column per keypoint), their rows starting at row0 of g;
+        columns(k): keypoint k's indices in x of the functions' inputs after the first."""
         m = self.m
-        g_k, jac_k = loc["jac"].map(m, [True, False], [False, False])(rc, blocks)
+        shared = [True] + [False] * (len(args) - 1)
+        g_k, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
         jr, jc = _triplet(loc["jac"].sparsity_out(1))
         nc = loc["g"].numel_out(0)
         rows = np.concatenate([row0 + k * nc + jr for k in range(m)])
-        cols = np.concatenate([self._columns(k)[jc] for k in range(m)])
+        cols = np.concatenate([columns(k)[jc] for k in range(m)])
         return ca.vec(g_k), _nonzeros(jac_k), rows, cols
 
-    def _clearance_hessian(self, rc, blocks, lam_c, loc):
-        """(values, rows, cols) of the clearance block's Hessian triangle; lam_c (M nc)."""
+    def _mapped_hessian(self, loc, args, lam, columns):
+        """(values, rows, cols) of the Hessian triangle of `_mapped_block`'s rows; lam (M nc)."""
         m = self.m
-        hess_k = loc["hess"].map(m, [True, False, False], [False])(
-            rc, blocks, ca.reshape(lam_c, loc["g"].numel_out(0), m))
+        shared = [True] + [False] * len(args)
+        hess_k = loc["hess"].map(m, shared, [False])(
+            *args, ca.reshape(lam, loc["g"].numel_out(0), m))
         hr, hc = _triplet(loc["hess"].sparsity_out(0))
-        return (_nonzeros(hess_k), np.concatenate([self._columns(k)[hr] for k in range(m)]),
-                np.concatenate([self._columns(k)[hc] for k in range(m)]))
+        return (_nonzeros(hess_k), np.concatenate([columns(k)[hr] for k in range(m)]),
+                np.concatenate([columns(k)[hc] for k in range(m)]))
 
     def _size(self, rho):
         if not self.length_params:
@@ -572,25 +576,6 @@ class Loop2Problem:
         """Indices in the NLP's x of keypoint k's [z, w] (w: nw plane variables)."""
         return np.concatenate([self._columns(k), self.nx + nw * k + np.arange(nw)])
 
-    def _plane_block(self, rc, blocks, w, row0: int, planes):
-        """(g, Jacobian values, rows, cols) of the planes' rows, from row0 of g."""
-        m, loc, nw = self.m, self._plane_functions(planes), w.shape[0]
-        g_k, jac_k = loc["jac"].map(m, [True, False, False], [False, False])(rc, blocks, w)
-        jr, jc = _triplet(loc["jac"].sparsity_out(1))
-        nc = loc["g"].numel_out(0)
-        rows = np.concatenate([row0 + k * nc + jr for k in range(m)])
-        cols = np.concatenate([self._plane_columns(k, nw)[jc] for k in range(m)])
-        return ca.vec(g_k), _nonzeros(jac_k), rows, cols
-
-    def _plane_hessian(self, rc, blocks, w, lam_c, planes):
-        m, loc, nw = self.m, self._plane_functions(planes), w.shape[0]
-        hess_k = loc["hess"].map(m, [True, False, False, False], [False])(
-            rc, blocks, w, ca.reshape(lam_c, loc["g"].numel_out(0), m))
-        hr, hc = _triplet(loc["hess"].sparsity_out(0))
-        return (_nonzeros(hess_k),
-                np.concatenate([self._plane_columns(k, nw)[hr] for k in range(m)]),
-                np.concatenate([self._plane_columns(k, nw)[hc] for k in range(m)]))
-
     def _build(self, which: tuple[int, ...] | None, planes: tuple[int, ...] = ()):
         """The NLP with the clearance rows `which` of every keypoint (None: all, (): none)
         and the separating planes of the self-collision rows `planes` (`nlp_rows`); its x is
@@ -616,10 +601,14 @@ class Loop2Problem:
         g = constraints(loc["g"].map(m, shared, [False])(*args))
         n_base = g.numel()
         loc_c = self._clearance_functions(which) if self.n_clearance else None
-        clear = None if loc_c is None else self._clearance_block(rc, blocks, n_base, loc_c)
+        clear = None if loc_c is None else self._mapped_block(loc_c, (rc, blocks), n_base,
+                                                              self._columns)
         if clear is not None:
             g = ca.vertcat(g, clear[0])
-        plane = None if not nw else self._plane_block(rc, blocks, w, g.numel(), planes)
+        loc_p = self._plane_functions(planes) if nw else None
+        plane_cols = partial(self._plane_columns, nw=nw)
+        plane = None if not nw else self._mapped_block(loc_p, (rc, blocks, w), g.numel(),
+                                                       plane_cols)
         if plane is not None:
             g = ca.vertcat(g, plane[0])
         rho_sx = ca.SX.sym("rho", nr)
@@ -676,12 +665,12 @@ class Loop2Problem:
             values = ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0))
             n_clear = 0 if clear is None else clear[0].numel()
             if clear is not None:
-                hv, hcr, hcc = self._clearance_hessian(
-                    rc, blocks, lam_g[n_base:n_base + n_clear], loc_c)
+                hv, hcr, hcc = self._mapped_hessian(
+                    loc_c, (rc, blocks), lam_g[n_base:n_base + n_clear], self._columns)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
             if plane is not None:
-                hv, hcr, hcc = self._plane_hessian(rc, blocks, w,
-                                                   lam_g[n_base + n_clear:], planes)
+                hv, hcr, hcc = self._mapped_hessian(loc_p, (rc, blocks, w),
+                                                    lam_g[n_base + n_clear:], plane_cols)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
             hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), nx_all,
                             nx_all)

@@ -24,6 +24,13 @@ def _bodies(task, cand) -> RobotBodies:
     return RobotBodies(cand.chain, task.bodies, task.payload.com_m)
 
 
+def _endpoints(bodies: RobotBodies, cand):
+    """The bodies' world endpoints (a, b) on every sample of the candidate's trajectory."""
+    from ..symbolic import build_model
+
+    return bodies.endpoints(*frames_at(build_model(cand.chain), cand.q, cand.rho_vector))
+
+
 def candidate_budgets(task, cand):
     """(budgets, radii by body) of a loop-2 candidate found with `task`'s bodies (the
     nominal ones, or a round's selected sizes); (None, None) when unchecked. With drive
@@ -31,13 +38,10 @@ def candidate_budgets(task, cand):
     pairs at every housing length (`synth_cli.bodies.budgets`)."""
     if cand.check.clearances is None:
         return None, None
-    from ..symbolic import build_model
-
     bodies = _bodies(task, cand)
     endpoints = None
     if any(b.kind.value == "drive" for b in bodies.bodies):  # budgets by housing length
-        endpoints = bodies.endpoints(*frames_at(build_model(cand.chain), cand.q,
-                                                cand.rho_vector))
+        endpoints = _endpoints(bodies, cand)
     budgets = radius_budgets(bodies, cand.check.clearances, task.environment.safety_distance_m,
                              endpoints, task.environment)
     return budgets, dict(zip(bodies.names, bodies.radii))
@@ -63,11 +67,8 @@ def with_sizes(task, sizes):
 def real_clearances(task, cand, sizes):
     """(bodies, Clearances on every sample) of a candidate with the bodies of `sizes`,
     recomputed from its joint trajectory (the candidate's chain and q)."""
-    from ..symbolic import build_model
-
     bodies = _bodies(with_sizes(task, sizes), cand)
-    a, b = bodies.endpoints(*frames_at(build_model(cand.chain), cand.q, cand.rho_vector))
-    return bodies, bodies.clearances(a, b, task.environment)
+    return bodies, bodies.clearances(*_endpoints(bodies, cand), task.environment)
 
 
 def final_bodies(task, cand, space, genome) -> dict:

@@ -12,12 +12,17 @@ is tau_tot / (r eta) when motoring and tau_tot eta / r when generating; motor sp
 Sums of squares of tau and tau_tot over all samples are exact quadratic forms in c, so only the
 motoring part needs a pass over the samples. Stresses come from the joint wrenches, also affine
 in c, rotated into each tube's frame once.
+
+In float32 (the GA's evaluations) the passes over the samples run compiled (`kernel.py`: the
+same operations in the same order, so the same bits as the numpy code kept here for float64,
+the accuracy model and machines without a C compiler).
 """
 
 from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -171,26 +176,54 @@ class PopulationEvaluator:
 
     def _quadratic(self, c, jr, a):
         """Sums over row set a (0 moving, 1 rest) of (M c + qdd' jr)^2, per joint (n x P)."""
-        return (np.einsum("ip,jik,kp->jp", c, self.gram[a], c, optimize=True)
-                + 2 * jr * (self.h[a] @ c) + jr**2 * self.q2[a][:, None])
+        return (_quadratic_form(c, self.gram[a]) + 2 * jr * (self.h[a] @ c)
+                + jr**2 * self.q2[a][:, None])
 
-    def _block(self, X):
-        sp, n_t, rows = self.space, self.n_samples, self.n_rows
-        n, p = sp.n, X.shape[0]
-        drives, tubes = sp.drive_properties(X), sp.tube_properties(X)
-        c = np.vstack([sp.quantities(X, drives, tubes), np.ones((1, p))])
+    def _kernel(self):
+        """The compiled float32 passes (`kernel.py`) when they apply: float32, no accuracy
+        model (it reads the torque array itself)."""
+        if self.dtype != np.float32 or self.accuracy is not None:
+            return None
+        from .kernel import kernel
+        return kernel()
+
+    def _torque_compiled(self, lib, c, jr):
+        from .kernel import torque_pass
         cd = c.astype(self.dtype)
-        r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
+        tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(
+            lib, self.m, cd, self.qdd_s, self.w_s if self.need_energy else None,
+            jr.astype(self.dtype), self.space.n, self.n_rows)
+        return (np.maximum(tmax, -tmin), np.maximum(mx, 0), np.maximum(-mn, 0),
+                ss_pos.astype(np.float64), pos_w)
+
+    def _torque_numpy(self, X, c, tubes, jr):
+        n, rows, p = self.space.n, self.n_rows, X.shape[0]
+        cd = c.astype(self.dtype)
         tau = (self.m @ cd).reshape(n, rows, p)               # all joints, samples, designs
         # the accuracy model reads the output torques before tau is changed in place below
         acc = self.accuracy(X, c, tubes, tau) if self.accuracy is not None else None
         out_peak = np.maximum(tau.max(axis=1), -tau.min(axis=1))
-        ss_out = np.einsum("ip,jik,kp->jp", c, self.gram_out, c, optimize=True)
         tau += self.qdd_s * jr.astype(self.dtype)[:, None, :]  # + reflected rotor inertia
         mx = np.maximum(tau.max(axis=1), 0)
         mn = np.maximum(-tau.min(axis=1), 0)
         pos = np.maximum(tau, 0, out=tau)
         ss_pos = np.einsum("jtp,jtp->jp", pos, pos).astype(np.float64)
+        pos_w = np.einsum("jtp,jt->jp", pos, self.w_s) if self.need_energy else None
+        return out_peak, mx, mn, ss_pos, pos_w, acc
+
+    def _block(self, X):
+        sp, n_t = self.space, self.n_samples
+        n, p = sp.n, X.shape[0]
+        drives, tubes = sp.drive_properties(X), sp.tube_properties(X)
+        c = np.vstack([sp.quantities(X, drives, tubes), np.ones((1, p))])
+        r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
+        lib = self._kernel() if p > 1 else None  # one design: numpy's matrix-vector sums
+        if lib is not None:
+            out_peak, mx, mn, ss_pos, pos_w = self._torque_compiled(lib, c, jr)
+            acc = None
+        else:
+            out_peak, mx, mn, ss_pos, pos_w, acc = self._torque_numpy(X, c, tubes, jr)
+        ss_out = _quadratic_form(c, self.gram_out)
         ss_rest = self._quadratic(c, jr, 1)
         ss_neg = np.maximum(self._quadratic(c, jr, 0) - (ss_pos - ss_rest), 0)
         f_mot, f_gen = 1 / (r * eta), eta / r
@@ -207,13 +240,13 @@ class PopulationEvaluator:
         g = g.reshape(p, 6 * n) - 1
         energy = None
         if self.need_energy:
-            energy = (np.einsum("jtp,jt->jp", pos, self.w_s).astype(np.float64) / eta).sum(0)
+            energy = (pos_w.astype(np.float64) / eta).sum(0)
         if self.stress:
             limit = sp.yield_pa / self.settings.safety_factor
             vm = np.empty((len(self.wrench), p))
             for t, comp in enumerate(self.wrench):
                 vm[t] = _von_mises_peak(comp, c, tubes["area"][t], tubes["w_bend"][t],
-                                        self.dtype)
+                                        self.dtype, lib)
             g = np.hstack([g, (vm / limit - 1).T])
         if self.radius_limits is not None:
             lim = self.radius_limits
@@ -226,16 +259,36 @@ class PopulationEvaluator:
         return sp.total_mass(X, drives, tubes), energy, g, deflection
 
 
-def _von_mises_peak(comp, c, area, w_bend, dtype):
+@lru_cache(maxsize=64)
+def _quadratic_path(c_shape, g_shape):
+    """np.einsum's own (greedy) contraction path for these shapes, found once."""
+    return np.einsum_path("ip,jik,kp->jp", np.empty(c_shape), np.empty(g_shape),
+                          np.empty(c_shape), optimize=True)[0]
+
+
+def _quadratic_form(c, gram):
+    """c_p^T gram_j c_p per joint j and design p (n x P): np.einsum with optimize=True,
+    the path looked up instead of searched on every call (the same operations)."""
+    return np.einsum("ip,jik,kp->jp", c, gram, c,
+                     optimize=_quadratic_path(c.shape, gram.shape))
+
+
+def _von_mises_peak(comp, c, area, w_bend, dtype, lib=None):
     """max over samples of the von Mises stress at the outer fibre of a tube root, per design.
 
     sigma = |N| / A + M_b / W_b (axial force and bending), tau = |T| / W_t (torsion, W_t = 2
     W_b); transverse shear is zero where the bending stress peaks and is left out. The section
-    properties scale the columns of c, so each stress component is one matrix product."""
-    axial = np.abs(comp[0] @ (c / area).astype(dtype))
-    bend_a = comp[2] @ (c / w_bend).astype(dtype)
-    bend_b = comp[3] @ (c / w_bend).astype(dtype)
-    torsion = comp[1] @ (c * (np.sqrt(3.0) / (2 * w_bend))).astype(dtype)
+    properties scale the columns of c, so each stress component is one matrix product; `lib`
+    (float32 only): the same chain in one compiled pass (`kernel.stress_pass`)."""
+    ca, cb = (c / area).astype(dtype), (c / w_bend).astype(dtype)
+    ct = (c * (np.sqrt(3.0) / (2 * w_bend))).astype(dtype)
+    if lib is not None:
+        from .kernel import stress_pass
+        return np.sqrt(stress_pass(lib, comp, ca, ct, cb).astype(np.float64))
+    axial = np.abs(comp[0] @ ca)
+    bend_a = comp[2] @ cb
+    bend_b = comp[3] @ cb
+    torsion = comp[1] @ ct
     bend_a *= bend_a
     bend_b *= bend_b
     bend_a += bend_b

@@ -1,0 +1,112 @@
+"""Loop 3's compiled float32 passes (selection/kernel.py) against the numpy path they replace
+(bit for bit: the GA must take the same path) and against plain float64 loops."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from chains import random_chain
+from loop3_cases import sine_trajectory
+from synth_cli.catalog import load_catalogs
+from synth_cli.regressors import regressor_stack
+from synth_cli.regressors.stack import compute_stack
+from synth_cli.robots import reference_chain
+from synth_cli.selection import Payload, SelectionSettings, design_problem, select_drivetrain
+from synth_cli.selection.evaluate import PopulationEvaluator
+from synth_cli.selection.kernel import kernel, stress_pass, torque_pass
+
+pytestmark = pytest.mark.skipif(kernel() is None, reason="no C compiler for the kernel")
+PAYLOAD = Payload(2.0, com_m=(0.01, 0.0, 0.02))
+
+
+@pytest.fixture(scope="module")
+def cat():
+    return load_catalogs()
+
+
+def _numpy_only(monkeypatch):
+    monkeypatch.setattr(PopulationEvaluator, "_kernel", lambda self: None)
+
+
+def _random_problem(cat, seed, n_t=150, objectives="mass,energy"):
+    rng = np.random.default_rng(seed)
+    chain, rho = random_chain(rng, int(rng.integers(2, 6)))
+    q = rng.uniform(-2, 2, size=(n_t, chain.n))
+    qd, qdd = rng.uniform(-1, 1, size=q.shape), rng.uniform(-3, 3, size=q.shape)
+    qd[::4] = 0.0                                   # rest samples: loop 3's doubled rows
+    qd[rng.integers(0, n_t, 7), 0] = 0.0            # and per joint a different number of them
+    stack = compute_stack(chain, rho, q, qd, qdd, [0, 0, -9.81], t=np.linspace(0, 2, n_t))
+    st = SelectionSettings(objectives=objectives, dtype="float32", chunk=128)
+    return design_problem(stack, cat, PAYLOAD, st), rng
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_compiled_evaluation_equals_numpy_bit_for_bit(cat, seed, monkeypatch):
+    pr, rng = _random_problem(cat, seed)
+    assert pr.evaluate.stress and pr.evaluate.need_energy
+    pops = [rng.integers(0, pr.space.upper, size=(p, pr.space.n_genes))
+            for p in (100, 37, 16, 17, 2, 1, 300)]
+    fast = [pr.evaluate(X) for X in pops]
+    _numpy_only(monkeypatch)
+    for X, a in zip(pops, fast):
+        b = pr.evaluate(X)
+        np.testing.assert_array_equal(a.G, b.G)
+        np.testing.assert_array_equal(a.mass_kg, b.mass_kg)
+        np.testing.assert_array_equal(a.energy_j, b.energy_j)
+
+
+def _plain_torque(m, c, qdd, w, jr, n, rows):
+    """The six per-joint quantities of `torque_pass` in float64, row by row."""
+    tau = (m.astype(float) @ c.astype(float)).reshape(n, rows, -1)
+    tot = tau + qdd.reshape(n, rows, 1) * jr[:, None, :]
+    pos = np.maximum(tot, 0)
+    return np.stack([tau.max(1), tau.min(1), tot.max(1), tot.min(1), (pos**2).sum(1),
+                     np.einsum("jtp,jt->jp", pos, w)])
+
+
+def test_torque_pass_against_plain_loops():
+    rng = np.random.default_rng(7)
+    n, rows, nc, p = 3, 53, 9, 21
+    m = rng.standard_normal((n * rows, nc)).astype(np.float32)
+    c = rng.uniform(0, 2, (nc, p)).astype(np.float32)
+    qdd, w = rng.standard_normal((n, rows)), rng.uniform(0, 1, (n, rows))
+    jr = rng.uniform(0, 1, (n, p))
+    got = torque_pass(kernel(), m, c, qdd, w, jr, n, rows)
+    ref = _plain_torque(m, c, qdd.astype(np.float32), w.astype(np.float32),
+                        jr.astype(np.float32), n, rows)
+    assert got.shape == (6, n, p)
+    np.testing.assert_allclose(got, ref, rtol=2e-5, atol=2e-5 * np.abs(ref).max())
+    no_w = torque_pass(kernel(), m, c, qdd, None, jr, n, rows)
+    np.testing.assert_array_equal(no_w[:5], got[:5])
+    np.testing.assert_array_equal(no_w[5], 0)
+
+
+def test_stress_pass_against_plain_loops():
+    rng = np.random.default_rng(8)
+    k, nc, p = 41, 7, 19                            # odd sample count: the kernel pairs them
+    comp = rng.standard_normal((4, k, nc)).astype(np.float32)
+    ca, ct, cb = (rng.uniform(0, 1, (nc, p)).astype(np.float32) for _ in range(3))
+    got = stress_pass(kernel(), comp, ca, ct, cb)
+    f = [x.astype(float) for x in (comp[0] @ ca, comp[1] @ ct, comp[2] @ cb, comp[3] @ cb)]
+    ref = ((np.abs(f[0]) + np.hypot(f[2], f[3])) ** 2 + f[1] ** 2).max(axis=0)
+    np.testing.assert_allclose(got, ref, rtol=2e-5)
+
+
+def test_ga_takes_the_same_path_with_and_without_the_kernel(cat, monkeypatch):
+    chain = reference_chain("scara")
+    t, q, qd, qdd = sine_trajectory(4, 200, [1.2, 1.5, 0.08, 2.0], offset=[0, 0, 0.1, 0])
+    qd[:9] = 0.0
+    stack = regressor_stack(chain, chain.rho_vector(), q, qd, qdd, [0, 0, -9.81], t,
+                            cache=False)
+    st = SelectionSettings(population=40, generations=30, stall_generations=10)
+
+    def run():
+        return select_drivetrain(stack, cat, PAYLOAD, np.random.default_rng(5), st)
+
+    fast = run()
+    _numpy_only(monkeypatch)
+    slow = run()
+    assert (fast.generations, fast.n_evaluations) == (slow.generations, slow.n_evaluations)
+    assert fast.closest == slow.closest
+    np.testing.assert_array_equal(fast.population, slow.population)

@@ -14,7 +14,7 @@ from synth_cli.regressors.stack import compute_stack
 from synth_cli.robots import reference_chain
 from synth_cli.selection import Payload, SelectionSettings, design_problem, select_drivetrain
 from synth_cli.selection.evaluate import PopulationEvaluator
-from synth_cli.selection.kernel import kernel, stress_pass, torque_pass
+from synth_cli.selection.kernel import StressRows, TorqueRows, kernel, stress_pass, torque_pass
 
 pytestmark = pytest.mark.skipif(kernel() is None, reason="no C compiler for the kernel")
 PAYLOAD = Payload(2.0, com_m=(0.01, 0.0, 0.02))
@@ -56,38 +56,54 @@ def test_compiled_evaluation_equals_numpy_bit_for_bit(cat, seed, monkeypatch):
         np.testing.assert_array_equal(a.energy_j, b.energy_j)
 
 
-def _plain_torque(m, c, qdd, w, jr, n, rows):
-    """The six per-joint quantities of `torque_pass` in float64, row by row."""
-    tau = (m.astype(float) @ c.astype(float)).reshape(n, rows, -1)
-    tot = tau + qdd.reshape(n, rows, 1) * jr[:, None, :]
-    pos = np.maximum(tot, 0)
-    return np.stack([tau.max(1), tau.min(1), tot.max(1), tot.min(1), (pos**2).sum(1),
-                     np.einsum("jtp,jt->jp", pos, w)])
+def _numpy_layout(rng, n, nc, counts):
+    """Torque rows as evaluate.py lays them out: per joint k moving rows, r rest rows, their
+    negated copies, zero padding; some columns zero for a whole joint."""
+    rows = max(k + 2 * r for k, r in counts)
+    m, qdd, w = np.zeros((n, rows, nc)), np.zeros((n, rows)), np.zeros((n, rows))
+    for j, (k, r) in enumerate(counts):
+        block = rng.standard_normal((k + r, nc))
+        block[:, rng.random(nc) < 0.4] = 0.0
+        m[j, :k + r], m[j, k + r:k + 2 * r] = block, -block[k:]
+        q = rng.standard_normal(k + r)
+        qdd[j, :k + r], qdd[j, k + r:k + 2 * r] = q, -q[k:]
+        w[j, :k] = rng.uniform(0, 1, k)
+    return (m.reshape(n * rows, nc).astype(np.float32), qdd.astype(np.float32),
+            w.astype(np.float32), rows)
 
 
 def test_torque_pass_against_plain_loops():
     rng = np.random.default_rng(7)
-    n, rows, nc, p = 3, 53, 9, 21
-    m = rng.standard_normal((n * rows, nc)).astype(np.float32)
+    n, nc, p, counts = 3, 9, 21, [(40, 13), (53, 0), (30, 23)]
+    m, qdd, w, rows = _numpy_layout(rng, n, nc, counts)
     c = rng.uniform(0, 2, (nc, p)).astype(np.float32)
-    qdd, w = rng.standard_normal((n, rows)), rng.uniform(0, 1, (n, rows))
-    jr = rng.uniform(0, 1, (n, p))
-    got = torque_pass(kernel(), m, c, qdd, w, jr, n, rows)
-    ref = _plain_torque(m, c, qdd.astype(np.float32), w.astype(np.float32),
-                        jr.astype(np.float32), n, rows)
+    jr = rng.uniform(0, 1, (n, p)).astype(np.float32)
+    layout = TorqueRows(m, qdd, w, *zip(*counts))
+    assert layout.n_col.sum() < n * nc            # zero columns left out
+    got = torque_pass(kernel(), layout, c, jr)
+    tau = (m.astype(float) @ c.astype(float)).reshape(n, rows, p)   # every row, plainly
+    tot = tau + qdd[:, :, None] * jr[:, None, :].astype(float)
+    pos = np.maximum(tot, 0)
+    ref = np.stack([tau.max(1), tau.min(1), tot.max(1), tot.min(1), (pos**2).sum(1),
+                    np.einsum("jtp,jt->jp", pos, w)])
     assert got.shape == (6, n, p)
     np.testing.assert_allclose(got, ref, rtol=2e-5, atol=2e-5 * np.abs(ref).max())
-    no_w = torque_pass(kernel(), m, c, qdd, None, jr, n, rows)
+    no_w = torque_pass(kernel(), layout, c, jr, energy=False)
     np.testing.assert_array_equal(no_w[:5], got[:5])
     np.testing.assert_array_equal(no_w[5], 0)
 
 
 def test_stress_pass_against_plain_loops():
     rng = np.random.default_rng(8)
-    k, nc, p = 41, 7, 19                            # odd sample count: the kernel pairs them
+    k, nc, p = 41, 7, 19
     comp = rng.standard_normal((4, k, nc)).astype(np.float32)
+    comp[:, :, 2] = 0.0                                     # a column the kernel leaves out
+    comp[0, :, 3] = comp[2, :, 4:] = comp[3, :, :2] = 0.0    # zero in some components only
+    comp[1] = 0.0                                           # no torsion at all
     ca, ct, cb = (rng.uniform(0, 1, (nc, p)).astype(np.float32) for _ in range(3))
-    got = stress_pass(kernel(), comp, ca, ct, cb)
+    layout = StressRows(comp)
+    assert list(layout.cols) == [0, 1, 3, 4, 5, 6]
+    got = stress_pass(kernel(), layout, ca, ct, cb)
     f = [x.astype(float) for x in (comp[0] @ ca, comp[1] @ ct, comp[2] @ cb, comp[3] @ cb)]
     ref = ((np.abs(f[0]) + np.hypot(f[2], f[3])) ** 2 + f[1] ** 2).max(axis=0)
     np.testing.assert_allclose(got, ref, rtol=2e-5)

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -115,9 +115,11 @@ class PopulationEvaluator:
         self.gram = np.zeros((2, n, n_cc, n_cc))                  # moving, rest
         self.h, self.q2 = np.zeros((2, n, n_cc)), np.zeros((2, n))
         row_of, row_sign = np.zeros((n_t, n), dtype=np.int64), np.ones((n_t, n))
+        self.row_counts = []                                       # (moving, rest) per joint
         for j in range(n):
             mov, rst = np.flatnonzero(~rest[:, j]), np.flatnonzero(rest[:, j])
             k, r = mov.size, rst.size
+            self.row_counts.append((k, r))
             # where sample t of joint j sits in the rows, and its sign (for the accuracy model)
             row_of[mov, j], row_sign[mov, j] = np.arange(k), sign[mov, j]
             row_of[rst, j] = k + np.arange(r)
@@ -187,12 +189,19 @@ class PopulationEvaluator:
         from .kernel import kernel
         return kernel()
 
+    @cached_property
+    def _compiled_rows(self):
+        """The torque rows and each tube's stress rows in the kernel's layout (built once)."""
+        from .kernel import StressRows, TorqueRows
+        n_mov, n_rest = zip(*self.row_counts)
+        return (TorqueRows(self.m, self.qdd_s, self.w_s, n_mov, n_rest),
+                [StressRows(comp) for comp in self.wrench])
+
     def _torque_compiled(self, lib, c, jr):
         from .kernel import torque_pass
-        cd = c.astype(self.dtype)
         tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(
-            lib, self.m, cd, self.qdd_s, self.w_s if self.need_energy else None,
-            jr.astype(self.dtype), self.space.n, self.n_rows)
+            lib, self._compiled_rows[0], c.astype(self.dtype), jr.astype(self.dtype),
+            self.need_energy)
         return (np.maximum(tmax, -tmin), np.maximum(mx, 0), np.maximum(-mn, 0),
                 ss_pos.astype(np.float64), pos_w)
 
@@ -218,6 +227,7 @@ class PopulationEvaluator:
         c = np.vstack([sp.quantities(X, drives, tubes), np.ones((1, p))])
         r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
         lib = self._kernel() if p > 1 else None  # one design: numpy's matrix-vector sums
+        stress_rows = self._compiled_rows[1] if lib is not None else None
         if lib is not None:
             out_peak, mx, mn, ss_pos, pos_w = self._torque_compiled(lib, c, jr)
             acc = None
@@ -246,7 +256,8 @@ class PopulationEvaluator:
             vm = np.empty((len(self.wrench), p))
             for t, comp in enumerate(self.wrench):
                 vm[t] = _von_mises_peak(comp, c, tubes["area"][t], tubes["w_bend"][t],
-                                        self.dtype, lib)
+                                        self.dtype,
+                                        None if lib is None else (lib, stress_rows[t]))
             g = np.hstack([g, (vm / limit - 1).T])
         if self.radius_limits is not None:
             lim = self.radius_limits
@@ -273,18 +284,19 @@ def _quadratic_form(c, gram):
                      optimize=_quadratic_path(c.shape, gram.shape))
 
 
-def _von_mises_peak(comp, c, area, w_bend, dtype, lib=None):
+def _von_mises_peak(comp, c, area, w_bend, dtype, compiled=None):
     """max over samples of the von Mises stress at the outer fibre of a tube root, per design.
 
     sigma = |N| / A + M_b / W_b (axial force and bending), tau = |T| / W_t (torsion, W_t = 2
     W_b); transverse shear is zero where the bending stress peaks and is left out. The section
-    properties scale the columns of c, so each stress component is one matrix product; `lib`
-    (float32 only): the same chain in one compiled pass (`kernel.stress_pass`)."""
+    properties scale the columns of c, so each stress component is one matrix product;
+    `compiled` (float32 only: the kernel and the tube's `kernel.StressRows`): the same chain in
+    one compiled pass (`kernel.stress_pass`)."""
     ca, cb = (c / area).astype(dtype), (c / w_bend).astype(dtype)
     ct = (c * (np.sqrt(3.0) / (2 * w_bend))).astype(dtype)
-    if lib is not None:
+    if compiled is not None:
         from .kernel import stress_pass
-        return np.sqrt(stress_pass(lib, comp, ca, ct, cb).astype(np.float64))
+        return np.sqrt(stress_pass(*compiled, ca, ct, cb).astype(np.float64))
     axial = np.abs(comp[0] @ ca)
     bend_a = comp[2] @ cb
     bend_b = comp[3] @ cb

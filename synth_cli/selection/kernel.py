@@ -53,29 +53,46 @@ SOURCE = r"""
     ss[i] = ss[i] + sq; \
     en[i] = en[i] + pw; \
   }
-/* rows: rows per joint; m (n * rows, nc); c (nc, p); qdd, w (n, rows), w may be NULL;
-   jr (n, p); out (6, n, p): max tau, min tau, max tau2, min tau2, sum pos^2, sum pos w. */
-void loop3_torque(long long n, long long rows, long long nc, long long p,
-                  const float* restrict m, const float* restrict c,
-                  const float* restrict qdd, const float* restrict w,
-                  const float* restrict jr, float* restrict out) {
+/* Joint j has nmov[j] moving rows, then nrest[j] rest rows (the + copies), each with the
+   ncol[j] columns of c listed in cols that are not zero in its rows: m holds them row by
+   row, joint after joint; qdd and w (may be NULL) one value per row; c (nc, p); jr (n, p);
+   out (6, n, p): max tau, min tau, max tau2, min tau2, sum pos^2, sum pos w; buf: the
+   largest nrest times W floats. The - copies of the rest rows are the exact negations of
+   the + copies and come after them; the zero rows that pad the numpy array change nothing. */
+void loop3_torque(long long n, long long p, const long long* restrict nmov,
+                  const long long* restrict nrest, const long long* restrict ncol,
+                  const long long* restrict cols, const float* restrict m,
+                  const float* restrict c, const float* restrict qdd,
+                  const float* restrict w, const float* restrict jr, float* restrict out,
+                  float* restrict buf) {
+  const float* restrict mj = m;
+  const float* restrict qj = qdd;
+  const float* restrict wj = w;
+  const long long* restrict cj = cols;
   for (long long j = 0; j < n; ++j) {
+    const long long k = nmov[j], r = nrest[j], nc = ncol[j];
     for (long long i0 = 0; i0 < p; i0 += W) {
-      float omax[W], omin[W], tmax[W], tmin[W], ss[W], en[W], jrj[W];
+      float omax[W], omin[W], tmax[W], tmin[W], ss[W], en[W], jrj[W], acc[W];
       for (int i = 0; i < W; ++i) {
         omax[i] = tmax[i] = -INFINITY; omin[i] = tmin[i] = INFINITY; ss[i] = en[i] = 0.0f;
         jrj[i] = jr[j * p + i0 + i];
       }
-      for (long long t = 0; t < rows; ++t) {
-        const float* restrict row = m + (j * rows + t) * nc;
-        const float q = qdd[j * rows + t], wt = w ? w[j * rows + t] : 0.0f;
-        float acc[W];
-        for (int i = 0; i < W; ++i) acc[i] = row[0] * c[i0 + i];
-        for (long long k = 1; k < nc; ++k) {
-          const float rk = row[k];
-          const float* restrict ck = c + k * p + i0;
-          for (int i = 0; i < W; ++i) acc[i] = fmaf(rk, ck[i], acc[i]);
+      for (long long t = 0; t < k + r; ++t) {
+        const float* restrict row = mj + t * nc;
+        const float q = qj[t], wt = wj ? wj[t] : 0.0f;
+        for (int i = 0; i < W; ++i) acc[i] = 0.0f;
+        for (long long a = 0; a < nc; ++a) {
+          const float ra = row[a];
+          const float* restrict ca = c + cj[a] * p + i0;
+          for (int i = 0; i < W; ++i) acc[i] = fmaf(ra, ca[i], acc[i]);
         }
+        if (t >= k)
+          for (int i = 0; i < W; ++i) buf[(t - k) * W + i] = acc[i];
+        ROW_STATS(acc)
+      }
+      for (long long t = 0; t < r; ++t) {
+        const float q = -qj[k + t], wt = 0.0f;
+        for (int i = 0; i < W; ++i) acc[i] = -buf[t * W + i];
         ROW_STATS(acc)
       }
       for (int i = 0; i < W; ++i) {
@@ -84,55 +101,59 @@ void loop3_torque(long long n, long long rows, long long nc, long long p,
         out[(4 * n + j) * p + i0 + i] = ss[i]; out[(5 * n + j) * p + i0 + i] = en[i];
       }
     }
+    mj += (k + r) * nc;
+    qj += k + r;
+    if (wj) wj += k + r;
+    cj += nc;
   }
 }
 
-/* comp (4, k, nc): axial force, torsion, two bending moments; ca, ct, cb (nc, p): c scaled by
-   1/A, sqrt(3)/(2 W_b), 1/W_b; best (p): max over samples of sigma^2 + tau^2. */
-void loop3_stress(long long k, long long nc, long long p, const float* restrict comp,
-                  const float* restrict ca, const float* restrict ct,
-                  const float* restrict cb, float* restrict best) {
+/* top = max(top, (|a| + sqrt(b^2 + c^2))^2 + t^2), numpy's chain of _von_mises_peak */
+static void von_mises_max(const float* restrict a, const float* restrict t,
+                          const float* restrict b, const float* restrict c,
+                          float* restrict top) {
+  for (int i = 0; i < W; ++i) {
+    float x = b[i] * b[i], y = c[i] * c[i], s, u = t[i] * t[i];
+    x = x + y;
+    s = sqrtf(x);
+    s = s + fabsf(a[i]);
+    s = s * s;
+    s = s + u;
+    top[i] = s > top[i] ? s : top[i];
+  }
+}
+
+/* Four stress components (axial force, torsion, two bending moments) of k samples in the
+   nc columns of c listed in cols (those not zero in any of them): comp (k, 4, nc); ca, ct,
+   cb (all columns, p): c scaled by 1/A, sqrt(3)/(2 W_b), 1/W_b; best (p): max over samples
+   of sigma^2 + tau^2; work: 4 W floats. */
+void loop3_stress(long long k, long long p, long long nc, const long long* restrict cols,
+                  const float* restrict comp, const float* restrict ca,
+                  const float* restrict ct, const float* restrict cb, float* restrict best,
+                  float* restrict work) {
+  /* the products stay in registers; the von Mises chain runs on the work rows (through
+     pointers GCC vectorizes it, on local arrays it unrolls it into scalar code) */
+  float *restrict wa = work, *restrict wt = work + W, *restrict wb = work + 2 * W,
+        *restrict wc = work + 3 * W;
   for (long long i0 = 0; i0 < p; i0 += W) {
-    float top[W];
+    float* restrict top = best + i0;
     for (int i = 0; i < W; ++i) top[i] = -INFINITY;
-    for (long long t = 0; t < k; t += 2) {  /* two samples side by side (max: any order) */
-      const long long t1 = t + 1 < k ? t + 1 : t;
-      float ax[2][W], tq[2][W], ba[2][W], bb[2][W];
-      for (int r = 0; r < 2; ++r) {
-        const long long s_ = r ? t1 : t;
-        const float a0 = comp[s_ * nc], a1 = comp[(k + s_) * nc],
-                    a2 = comp[(2 * k + s_) * nc], a3 = comp[(3 * k + s_) * nc];
+    for (long long t = 0; t < k; ++t) {
+      const float* restrict row = comp + t * 4 * nc;
+      float ax[W], tq[W], ba[W], bb[W];
+      for (int i = 0; i < W; ++i) ax[i] = tq[i] = ba[i] = bb[i] = 0.0f;
+      for (long long a = 0; a < nc; ++a) {
+        const float a0 = row[a], a1 = row[nc + a], a2 = row[2 * nc + a], a3 = row[3 * nc + a];
+        const long long col = cols[a] * p + i0;
+        const float *restrict caq = ca + col, *restrict ctq = ct + col, *restrict cbq = cb + col;
         for (int i = 0; i < W; ++i) {
-          ax[r][i] = a0 * ca[i0 + i]; tq[r][i] = a1 * ct[i0 + i];
-          ba[r][i] = a2 * cb[i0 + i]; bb[r][i] = a3 * cb[i0 + i];
+          ax[i] = fmaf(a0, caq[i], ax[i]); tq[i] = fmaf(a1, ctq[i], tq[i]);
+          ba[i] = fmaf(a2, cbq[i], ba[i]); bb[i] = fmaf(a3, cbq[i], bb[i]);
         }
       }
-      for (long long q = 1; q < nc; ++q) {
-        const float *restrict caq = ca + q * p + i0, *restrict ctq = ct + q * p + i0,
-                    *restrict cbq = cb + q * p + i0;
-        for (int r = 0; r < 2; ++r) {
-          const long long s_ = r ? t1 : t;
-          const float a0 = comp[s_ * nc + q], a1 = comp[(k + s_) * nc + q],
-                      a2 = comp[(2 * k + s_) * nc + q], a3 = comp[(3 * k + s_) * nc + q];
-          for (int i = 0; i < W; ++i) {
-            ax[r][i] = fmaf(a0, caq[i], ax[r][i]); tq[r][i] = fmaf(a1, ctq[i], tq[r][i]);
-            ba[r][i] = fmaf(a2, cbq[i], ba[r][i]); bb[r][i] = fmaf(a3, cbq[i], bb[r][i]);
-          }
-        }
-      }
-      for (int r = 0; r < 2; ++r)
-        for (int i = 0; i < W; ++i) {
-          float a = fabsf(ax[r][i]), x = ba[r][i] * ba[r][i], y = bb[r][i] * bb[r][i], s,
-                u = tq[r][i] * tq[r][i];
-          x = x + y;
-          s = sqrtf(x);
-          s = s + a;
-          s = s * s;
-          s = s + u;
-          top[i] = s > top[i] ? s : top[i];
-        }
+      for (int i = 0; i < W; ++i) { wa[i] = ax[i]; wt[i] = tq[i]; wb[i] = ba[i]; wc[i] = bb[i]; }
+      von_mises_max(wa, wt, wb, wc, top);
     }
-    for (int i = 0; i < W; ++i) best[i0 + i] = top[i];
   }
 }
 """
@@ -171,8 +192,8 @@ def kernel():
         log.warning("loop-3 kernel not available (%s); using numpy",
                     str(exc).splitlines()[0][:300] if str(exc) else type(exc).__name__)
         return None
-    lib.loop3_torque.restype, lib.loop3_torque.argtypes = None, [_LL] * 4 + [_P] * 6
-    lib.loop3_stress.restype, lib.loop3_stress.argtypes = None, [_LL] * 3 + [_P] * 5
+    lib.loop3_torque.restype, lib.loop3_torque.argtypes = None, [_LL] * 2 + [_P] * 11
+    lib.loop3_stress.restype, lib.loop3_stress.argtypes = None, [_LL] * 3 + [_P] * 7
     return lib
 
 
@@ -186,33 +207,73 @@ def _padded(a, p_pad):
     return out
 
 
-def _f32(a):
-    a = np.ascontiguousarray(a, dtype=np.float32)
-    return a, a.ctypes.data
+def _nonzero_columns(block):
+    return np.flatnonzero(np.any(block != 0, axis=0)).astype(np.int64)
 
 
-def torque_pass(lib, m, c, qdd, w, jr, n, rows):
+class TorqueRows:
+    """loop 3's float32 torque rows in the kernel's layout: per joint the moving rows and the
+    + copies of the rest rows, only the columns of c that are not zero in them."""
+
+    def __init__(self, m, qdd, w, n_mov, n_rest):
+        n = len(n_mov)
+        m = m.reshape(n, -1, m.shape[-1])
+        qdd, w = qdd.reshape(n, -1), w.reshape(n, -1)
+        self.n = n
+        self.n_mov = np.asarray(n_mov, dtype=np.int64)
+        self.n_rest = np.asarray(n_rest, dtype=np.int64)
+        blocks, cols, q, ws = [], [], [], []
+        for j in range(n):
+            used = slice(0, int(self.n_mov[j] + self.n_rest[j]))
+            cj = _nonzero_columns(m[j, used])
+            blocks.append(m[j, used][:, cj].ravel())
+            cols.append(cj)
+            q.append(qdd[j, used])
+            ws.append(w[j, used])
+        self.n_col = np.array([c.size for c in cols], dtype=np.int64)
+        self.cols = np.concatenate(cols)
+        self.m = np.ascontiguousarray(np.concatenate(blocks), dtype=np.float32)
+        self.qdd = np.ascontiguousarray(np.concatenate(q), dtype=np.float32)
+        self.w = np.ascontiguousarray(np.concatenate(ws), dtype=np.float32)
+        self.buf_rows = int(self.n_rest.max()) if n else 0
+
+
+class StressRows:
+    """One tube's four float32 stress components in the kernel's layout: sample by sample,
+    only the columns of c that are not zero in any component (a zero term changes no sum)."""
+
+    def __init__(self, comp):
+        self.cols = _nonzero_columns(comp.reshape(-1, comp.shape[-1]))
+        self.n_samples = comp.shape[1]
+        self.comp = np.ascontiguousarray(comp[:, :, self.cols].transpose(1, 0, 2),
+                                         dtype=np.float32)
+
+
+def _ptr(a):
+    return None if a is None else a.ctypes.data
+
+
+def torque_pass(lib, rows: TorqueRows, c, jr, energy: bool = True):
     """(max tau, min tau, max tau2, min tau2, sum pos^2, sum pos w), each n x P float32, of
-    loop 3's torque rows m (n rows x nc) times c (nc x P) (see the module docstring)."""
+    loop 3's torque rows times c (nc x P) (see the module docstring)."""
     p = c.shape[1]
     p_pad = -(-p // W) * W
-    out = np.empty((6, n, p_pad), dtype=np.float32)
-    (m, pm), (qdd, pq) = _f32(m), _f32(qdd)
+    out = np.empty((6, rows.n, p_pad), dtype=np.float32)
+    buf = np.empty(max(1, rows.buf_rows) * W, dtype=np.float32)
     c, jr = _padded(c, p_pad), _padded(jr, p_pad)
-    w, pw = _f32(w) if w is not None else (None, None)
-    lib.loop3_torque(n, rows, m.shape[1], p_pad, pm, c.ctypes.data, pq, pw, jr.ctypes.data,
-                     out.ctypes.data)
+    lib.loop3_torque(rows.n, p_pad, _ptr(rows.n_mov), _ptr(rows.n_rest), _ptr(rows.n_col),
+                     _ptr(rows.cols), _ptr(rows.m), _ptr(c), _ptr(rows.qdd),
+                     _ptr(rows.w) if energy else None, _ptr(jr), _ptr(out), _ptr(buf))
     return out[:, :, :p]
 
 
-def stress_pass(lib, comp, ca, ct, cb):
+def stress_pass(lib, rows: StressRows, ca, ct, cb):
     """max over samples of (|N|/A + M_b/W_b)^2 + (|T|/W_t)^2 per design (P, float32)."""
-    _, k, nc = comp.shape
     p = ca.shape[1]
     p_pad = -(-p // W) * W
     best = np.empty(p_pad, dtype=np.float32)
-    comp, p0 = _f32(comp)
+    work = np.empty(4 * W, dtype=np.float32)
     ca, ct, cb = (_padded(x, p_pad) for x in (ca, ct, cb))
-    lib.loop3_stress(k, nc, p_pad, p0, ca.ctypes.data, ct.ctypes.data, cb.ctypes.data,
-                     best.ctypes.data)
+    lib.loop3_stress(rows.n_samples, p_pad, rows.cols.size, _ptr(rows.cols), _ptr(rows.comp),
+                     _ptr(ca), _ptr(ct), _ptr(cb), _ptr(best), _ptr(work))
     return best[:p]

@@ -239,8 +239,9 @@ def _run(spec) -> StructureResult:
                            initial=population if d.warm_start else None)
             if design.feasible and (round_best is None or
                                     _score(design) < _score(round_best.design)):
-                problem = design_problem(stack, catalogs, payload, settings, budgets=budgets,
-                                         radii=radii)
+                problem = design.problem if design.problem.settings == settings else \
+                    design_problem(stack, catalogs, payload, settings, budgets=budgets,
+                                   radii=radii)
                 round_best = _Best(cand, stack, problem, design)
                 if best is None or _score(design) < _score(best.design):
                     population = design.population  # later GAs start from the best so far

@@ -39,19 +39,21 @@ def _rank(f, cv):
 
 
 def _keys(X) -> list[bytes]:
+    """Each row's bytes (as `row.tobytes()`), the rows seen as one opaque item each."""
     X = np.ascontiguousarray(X, dtype=np.int64)
-    return [row.tobytes() for row in X]
+    return X.view(np.dtype((np.void, 8 * X.shape[1]))).ravel().tolist()
+
+
+_STEPS = np.array([-1, 1])
 
 
 def _mutate(X, upper, rate, rng):
-    X = X.copy()
     hit = rng.random(X.shape) < rate
     step = rng.random(X.shape) < 0.5
     reset = rng.integers(0, upper, size=X.shape)
-    walk = np.clip(X + rng.choice(np.array([-1, 1]), size=X.shape), 0, upper - 1)
-    X[hit & ~step] = reset[hit & ~step]
-    X[hit & step] = walk[hit & step]
-    return X
+    # rng.choice(_STEPS, size) draws exactly these integers (the same stream)
+    walk = np.minimum(np.maximum(X + _STEPS[rng.integers(0, 2, size=X.shape)], 0), upper - 1)
+    return np.where(hit, np.where(step, walk, reset), X)
 
 
 def run_ga(evaluate: Callable, upper, rng: np.random.Generator, *, population: int = 100,

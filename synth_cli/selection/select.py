@@ -7,7 +7,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -48,6 +48,8 @@ class DesignResult:
     wall_s: float
     history: tuple = ()
     population: np.ndarray | None = None  # the GA's final population, ranked (a warm start)
+    # the float64 problem the designs were reported with (`design_problem` with the settings)
+    problem: "DesignProblem | None" = field(default=None, compare=False, repr=False)
 
     @property
     def feasible(self) -> bool:
@@ -101,6 +103,14 @@ def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | 
     return DesignProblem(space, PopulationEvaluator(stack, space, settings, limits), settings)
 
 
+def _retyped(problem: DesignProblem, stack, dtype: str) -> DesignProblem:
+    """The same design problem evaluated in another dtype: the design space and the clearance
+    rows are shared (they do not depend on the dtype), the evaluator is built again."""
+    settings = replace(problem.settings, dtype=dtype)
+    return DesignProblem(problem.space, PopulationEvaluator(
+        stack, problem.space, settings, problem.evaluate.radius_limits), settings)
+
+
 def _payload(payload) -> Payload:
     if payload is None:
         return Payload()
@@ -120,9 +130,7 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
     # the GA evaluates in settings.ga_dtype; what is reported is evaluated again in float64
     problem = design_problem(stack, catalogs, payload, replace(settings, dtype=settings.ga_dtype),
                              extra_delta, budgets, radii)
-    check = problem if settings.ga_dtype == "float64" else \
-        design_problem(stack, catalogs, payload, replace(settings, dtype="float64"), extra_delta,
-                       budgets, radii)
+    check = problem if settings.ga_dtype == "float64" else _retyped(problem, stack, "float64")
     upper = problem.space.upper
     if initial is not None and np.shape(initial)[-1] != np.size(upper):
         initial = None  # another design space: no warm start
@@ -161,7 +169,7 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
         pareto, best = (), None
     closest = best or designs[int(np.argmin(e.cv))]
     return DesignResult(best, pareto, closest, settings.objectives, int(n_eval), int(gens),
-                        time.perf_counter() - start, history, res.X)
+                        time.perf_counter() - start, history, res.X, check)
 
 
 def exhaustive_optimum(problem: DesignProblem, chunk: int = 2000):

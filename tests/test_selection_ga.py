@@ -81,3 +81,31 @@ def test_ga_in_float32_reports_float64_values_and_keeps_the_optimum(case):
                              SelectionSettings(**base, dtype="float32"))
         g32 = f32.evaluate(np.array([fast.best.genome])).G[0]
         assert not np.allclose(g32 + 1, want + 1, rtol=1e-13, atol=0)
+
+
+def _mutate_reference(X, upper, rate, rng):
+    """ga._mutate as first written (masked copies, rng.choice): the same draws, the same X."""
+    X = X.copy()
+    hit = rng.random(X.shape) < rate
+    step = rng.random(X.shape) < 0.5
+    reset = rng.integers(0, upper, size=X.shape)
+    walk = np.clip(X + rng.choice(np.array([-1, 1]), size=X.shape), 0, upper - 1)
+    X[hit & ~step] = reset[hit & ~step]
+    X[hit & step] = walk[hit & step]
+    return X
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_mutation_and_keys_equal_the_reference(seed):
+    from synth_cli.selection.ga import _keys, _mutate
+
+    rng = np.random.default_rng(seed)
+    upper = rng.integers(1, 40, size=int(rng.integers(2, 20)))
+    X = rng.integers(0, upper, size=(int(rng.integers(1, 150)), upper.size))
+    rate = float(rng.uniform(0.05, 1.0))
+    a, b = np.random.default_rng(seed + 100), np.random.default_rng(seed + 100)
+    got, ref = _mutate(X, upper, rate, a), _mutate_reference(X, upper, rate, b)
+    np.testing.assert_array_equal(got, ref)
+    assert got.dtype == ref.dtype and (got != X).any()
+    assert a.bit_generator.state == b.bit_generator.state      # the same stream consumed
+    assert _keys(X) == [row.tobytes() for row in X]

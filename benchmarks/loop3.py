@@ -1,6 +1,7 @@
 """Loop-3 benchmark: designs evaluated per second with the batched product, and a default GA run.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/loop3.py [--samples 1000] [--quick]
+        [--compiled-only] [--accuracy-only]
 
 Case: the 7-DoF reference robot (lwr), a smooth joint trajectory of N_T samples, gravity -z,
 3 kg payload, the shipped catalogs (15 motors, 39 gears, 8 x 5 tube sizes; 20 genes). Reports
@@ -85,6 +86,36 @@ def accuracy_rates(stack, cat, payload, base, X, repeats):
               f"{best_cpu[label]:,.0f} | {best_cpu[label] / best_cpu['off']:.2f} |")
 
 
+def compiled_rates(stack, cat, payload, base, X, repeats):
+    """float32 designs/s with loop 3's compiled passes (selection/kernel.py) and with the
+    numpy path, interleaved in one run (the evaluations are the same to the bit)."""
+    from synth_cli.selection.evaluate import PopulationEvaluator
+    from synth_cli.selection.kernel import kernel
+    if kernel() is None:
+        print("compiled passes: not available (no C compiler)")
+        return
+    pr = design_problem(stack, cat, payload, replace(base, dtype="float32"))
+    numpy_only = PopulationEvaluator._kernel
+    best = {"compiled": (0.0, 0.0), "numpy": (0.0, 0.0)}
+    load0 = os.getloadavg()
+    for _ in range(repeats):
+        for label in best:
+            if label == "numpy":
+                PopulationEvaluator._kernel = lambda self: None
+            try:
+                wall, cpu = rate(pr, X, 1, cpu=True)
+            finally:
+                PopulationEvaluator._kernel = numpy_only
+            best[label] = (max(best[label][0], wall), max(best[label][1], cpu))
+    load1 = os.getloadavg()
+    print(f"float32 evaluation, stress on, chunk {base.chunk}, 1 thread, best of {repeats} "
+          f"(load average {load0[0]:.1f} before, {load1[0]:.1f} after):")
+    print("| path | designs/s (wall) | designs/s (thread CPU time) |")
+    print("|---|---|---|")
+    for label, (wall, cpu) in best.items():
+        print(f"| {label} | {wall:,.0f} | {cpu:,.0f} |")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--samples", type=int, default=1000)
@@ -92,6 +123,8 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--accuracy-only", action="store_true",
                     help="only the accuracy on/off comparison")
+    ap.add_argument("--compiled-only", action="store_true",
+                    help="only the float32 compiled/numpy comparison")
     ap.add_argument("--dtype", default="float64", choices=("float64", "float32"),
                     help="evaluation dtype of the accuracy comparison (the GA runs float32)")
     args = ap.parse_args()
@@ -113,6 +146,9 @@ def main():
     rng = np.random.default_rng(0)
     X = rng.integers(0, problem.space.upper, size=(2000, problem.space.n_genes))
     repeats = 2 if args.quick else 5
+    compiled_rates(stack, cat, payload, base, X, repeats)
+    if args.compiled_only:
+        return
     accuracy_rates(stack, cat, payload, replace(base, dtype=args.dtype), X, repeats)
     if args.accuracy_only:
         return

@@ -14,7 +14,9 @@ from synth_cli.regressors.stack import compute_stack
 from synth_cli.robots import reference_chain
 from synth_cli.selection import Payload, SelectionSettings, design_problem, select_drivetrain
 from synth_cli.selection.evaluate import PopulationEvaluator
-from synth_cli.selection.kernel import StressRows, TorqueRows, kernel, stress_pass, torque_pass
+from synth_cli.selection.evaluate import ONE_CONTRACTION, _quadratic_path
+from synth_cli.selection.kernel import (StressRows, TorqueRows, kernel, quadratic_forms,
+                                       stress_pass, torque_pass)
 
 pytestmark = pytest.mark.skipif(kernel() is None, reason="no C compiler for the kernel")
 PAYLOAD = Payload(2.0, com_m=(0.01, 0.0, 0.02))
@@ -107,6 +109,20 @@ def test_stress_pass_against_plain_loops():
     f = [x.astype(float) for x in (comp[0] @ ca, comp[1] @ ct, comp[2] @ cb, comp[3] @ cb)]
     ref = ((np.abs(f[0]) + np.hypot(f[2], f[3])) ** 2 + f[1] ** 2).max(axis=0)
     np.testing.assert_allclose(got, ref, rtol=2e-5)
+
+
+@pytest.mark.parametrize("nc, p, m", [(14, 100, 4), (11, 128, 9), (16, 37, 12), (5, 64, 2)])
+def test_quadratic_forms_equal_einsum_bit_for_bit(nc, p, m):
+    rng = np.random.default_rng(nc * p)
+    c = rng.uniform(0, 3, (nc, p))
+    g = rng.standard_normal((m, nc, nc))
+    g[:, rng.random(nc) < 0.3] = 0.0                # zero rows and columns are skipped
+    g[:, :, rng.random(nc) < 0.3] = 0.0
+    assert _quadratic_path(c.shape, g.shape) == ONE_CONTRACTION
+    np.testing.assert_array_equal(quadratic_forms(kernel(), c, g),
+                                  np.einsum("ip,jik,kp->jp", c, g, c, optimize=True))
+    np.testing.assert_allclose(quadratic_forms(kernel(), c, g),
+                               [[cc @ gj @ cc for cc in c.T] for gj in g], rtol=1e-12)
 
 
 def test_ga_takes_the_same_path_with_and_without_the_kernel(cat, monkeypatch):

@@ -176,10 +176,23 @@ class PopulationEvaluator:
         return Evaluation(np.concatenate([p[0] for p in parts]), energy,
                           np.concatenate([p[2] for p in parts]), self.names, deflection)
 
-    def _quadratic(self, c, jr, a):
-        """Sums over row set a (0 moving, 1 rest) of (M c + qdd' jr)^2, per joint (n x P)."""
-        return (_quadratic_form(c, self.gram[a]) + 2 * jr * (self.h[a] @ c)
-                + jr**2 * self.q2[a][:, None])
+    def _quadratic(self, c, jr, a, form):
+        """Sums over row set a (0 moving, 1 rest) of (M c + qdd' jr)^2, per joint (n x P);
+        form: c^T gram[a] c."""
+        return form + 2 * jr * (self.h[a] @ c) + jr**2 * self.q2[a][:, None]
+
+    def _forms(self, c, lib):
+        """c^T G c per joint and design for G = gram_out, gram[0], gram[1] (n x P each):
+        np.einsum, or in one compiled call where einsum's path is one contraction (then the
+        same sums in the same order)."""
+        if lib is not None and _quadratic_path(c.shape, self.gram_out.shape) == ONE_CONTRACTION:
+            from .kernel import quadratic_forms
+            return np.split(quadratic_forms(lib, c, self._grams), 3)
+        return [_quadratic_form(c, g) for g in (self.gram_out, self.gram[0], self.gram[1])]
+
+    @cached_property
+    def _grams(self):
+        return np.ascontiguousarray(np.concatenate([self.gram_out, self.gram[0], self.gram[1]]))
 
     def _kernel(self):
         """The compiled float32 passes (`kernel.py`) when they apply: float32, no accuracy
@@ -233,9 +246,9 @@ class PopulationEvaluator:
             acc = None
         else:
             out_peak, mx, mn, ss_pos, pos_w, acc = self._torque_numpy(X, c, tubes, jr)
-        ss_out = _quadratic_form(c, self.gram_out)
-        ss_rest = self._quadratic(c, jr, 1)
-        ss_neg = np.maximum(self._quadratic(c, jr, 0) - (ss_pos - ss_rest), 0)
+        ss_out, form_mov, form_rest = self._forms(c, lib)
+        ss_rest = self._quadratic(c, jr, 1, form_rest)
+        ss_neg = np.maximum(self._quadratic(c, jr, 0, form_mov) - (ss_pos - ss_rest), 0)
         f_mot, f_gen = 1 / (r * eta), eta / r
         motor_peak = np.maximum(f_mot * mx, f_gen * mn)   # f_gen <= f_mot: rest rows are exact
         motor_rms = np.sqrt((f_mot**2 * ss_pos + f_gen**2 * ss_neg) / n_t)
@@ -268,6 +281,9 @@ class PopulationEvaluator:
             g_acc, deflection = acc
             g = np.hstack([g, g_acc])
         return sp.total_mass(X, drives, tubes), energy, g, deflection
+
+
+ONE_CONTRACTION = ["einsum_path", (0, 1, 2)]
 
 
 @lru_cache(maxsize=64)

@@ -156,6 +156,27 @@ void loop3_stress(long long k, long long p, long long nc, const long long* restr
     }
   }
 }
+
+/* out (m, p) = c_p^T g_j c_p for m matrices g (nc, nc) and p columns c (nc, p), float64,
+   summed as numpy's einsum("ip,jik,kp->jp", optimize=True) does when its path is one
+   contraction: over i, then k, each term (c_k g_jik) c_i added onto the sum; a zero g_jik
+   adds an exact zero and is skipped. */
+void loop3_quadratic(long long m, long long nc, long long p, const double* restrict c,
+                     const double* restrict g, double* restrict out) {
+  for (long long j = 0; j < m; ++j) {
+    double* restrict o = out + j * p;
+    for (long long e = 0; e < p; ++e) o[e] = 0.0;
+    for (long long i = 0; i < nc; ++i) {
+      const double* restrict ci = c + i * p;
+      for (long long k = 0; k < nc; ++k) {
+        const double gik = g[(j * nc + i) * nc + k];
+        if (gik == 0.0) continue;
+        const double* restrict ck = c + k * p;
+        for (long long e = 0; e < p; ++e) o[e] = (ck[e] * gik) * ci[e] + o[e];
+      }
+    }
+  }
+}
 """
 _P = ctypes.c_void_p
 _LL = ctypes.c_longlong
@@ -194,6 +215,7 @@ def kernel():
         return None
     lib.loop3_torque.restype, lib.loop3_torque.argtypes = None, [_LL] * 2 + [_P] * 11
     lib.loop3_stress.restype, lib.loop3_stress.argtypes = None, [_LL] * 3 + [_P] * 7
+    lib.loop3_quadratic.restype, lib.loop3_quadratic.argtypes = None, [_LL] * 3 + [_P] * 3
     return lib
 
 
@@ -277,3 +299,14 @@ def stress_pass(lib, rows: StressRows, ca, ct, cb):
     lib.loop3_stress(rows.n_samples, p_pad, rows.cols.size, _ptr(rows.cols), _ptr(rows.comp),
                      _ptr(ca), _ptr(ct), _ptr(cb), _ptr(best), _ptr(work))
     return best[:p]
+
+
+def quadratic_forms(lib, c, grams):
+    """c_p^T g c_p (m x P, float64) for grams (m, nc, nc) and c (nc, P): numpy's einsum
+    ("ip,jik,kp->jp", optimize=True) to the bit where its path is one contraction."""
+    c = np.ascontiguousarray(c, dtype=np.float64)
+    grams = np.ascontiguousarray(grams, dtype=np.float64)
+    out = np.empty((grams.shape[0], c.shape[1]))
+    lib.loop3_quadratic(grams.shape[0], c.shape[0], c.shape[1], _ptr(c), _ptr(grams),
+                        _ptr(out))
+    return out

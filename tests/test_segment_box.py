@@ -13,7 +13,7 @@ from synth_cli.bodies.shapes import rot_rpy
 def test_segment_box_equals_the_golden_section_search():
     """Random rotated boxes and segments (1/4 of them crossing the box), short and
     point-like segments, segments parallel to a box face: the same values, outside
-    (closed form) and inside (the depth, by the search)."""
+    (closed form) and inside (the depth, in closed form as well)."""
     rng = np.random.default_rng(11)
     hits = 0
     for trial in range(60):

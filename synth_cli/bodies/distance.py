@@ -14,7 +14,8 @@ capsule with a == b). Arrays carry a leading batch shape (...), points are (...,
   exact in both directions; a penetration depth is not needed). A segment outside a box
   has its distance in closed form instead (`_segment_box_outside`: a convex piecewise
   quadratic in the segment parameter, at most 7 pieces; equal to the search within 1e-12
-  m, 5x faster in loop 2's checks); the search only where the segment meets the box.
+  m, 5x faster in loop 2's checks), and so has the depth where the segment meets the box
+  (`_segment_box_depth`: a convex piecewise linear function, at most 17 breakpoints).
 - floor (the half-space z <= z0) and the inside of a box or vertical cylinder: a capsule is
   the convex hull of its two end balls, so its endpoints decide exactly.
 
@@ -122,8 +123,31 @@ def segment_box(a, b, rot, centre, half) -> np.ndarray:
     hit = out <= 0.0
     if np.any(hit):
         out = np.array(out)
-        out[hit] = segment_min(lambda p: box_sdf(p, rot, centre, half), a[hit], b[hit])
+        out[hit] = _segment_box_depth(a[hit], b[hit], rot, centre, half)
     return out
+
+
+def _segment_box_depth(a, b, rot, centre, half) -> np.ndarray:
+    """min over t in [0, 1] of the box's signed distance along segments a-b that meet the
+    box, exactly: there it is the minimum of phi(t) = max_i (|u_i + t v_i| - h_i) (inside the
+    box the signed distance is phi, outside both are positive), a convex piecewise linear
+    function of t, so the minimum is at an end or a breakpoint: where a coordinate crosses
+    zero or two of the terms (with either sign) are equal."""
+    rot = np.asarray(rot, float)
+    u = (a - centre) @ rot
+    v = (b - a) @ rot
+    cands = [np.zeros(u.shape[:-1]), np.ones(u.shape[:-1])]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cands += [-u[..., i] / v[..., i] for i in range(3)]
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            for si in (-1.0, 1.0):
+                for sj in (-1.0, 1.0):
+                    cands.append((half[i] - half[j] - si * u[..., i] + sj * u[..., j])
+                                 / (si * v[..., i] - sj * v[..., j]))
+    t = np.stack(cands, axis=-1)
+    t = np.where(np.isfinite(t), np.clip(t, 0.0, 1.0), 0.0)  # (..., 17)
+    p = u[..., None, :] + t[..., None] * v[..., None, :]
+    return (np.abs(p) - half).max(axis=-1).min(axis=-1)
 
 
 def _segment_box_outside(a, b, rot, centre, half) -> np.ndarray:

@@ -32,9 +32,11 @@ against every moving body (those not on link 0).
 from __future__ import annotations
 
 import enum
+import threading
 from dataclasses import dataclass
 from functools import cached_property
 
+import casadi as ca
 import numpy as np
 
 from ..chain import Chain, JointType
@@ -163,22 +165,32 @@ class RobotBodies:
         return place(fa, pa), place(fb, pb)
 
     def clearances(self, a: np.ndarray, b: np.ndarray, env: Environment | None,
-                   radii: np.ndarray | None = None) -> "Clearances":
+                   radii: np.ndarray | None = None, below: float | None = None
+                   ) -> "Clearances":
         """Clearance (surface distance; negative: penetration) of every checked pair at
         every sample: the self-collision pairs, every body against every obstacle, every
-        moving body against the floor and the boundary of the installation space."""
+        moving body against the floor and the boundary of the installation space.
+        `below` (m), for checks that only ask which clearances fall below it: a box or
+        cylinder obstacle's clearance is then exact only where it is below `below`, and
+        elsewhere a lower bound that is >= `below` (the distance to the obstacle's
+        circumscribed sphere: the exact distance costs most of the checks' time)."""
         with np.errstate(all="ignore"):  # non-finite configurations give non-finite values
-            return self._clearances(a, b, env, radii)
+            return self._clearances(a, b, env, radii, below)
 
-    def _clearances(self, a, b, env, radii) -> "Clearances":
+    def _clearances(self, a, b, env, radii, below=None) -> "Clearances":
         r = self.radii if radii is None else np.asarray(radii, float)
         index = {name: i for i, name in enumerate(self.names)}
         labels = self.pair_labels(env)
         values = []
         for body, other in labels:
             i, k = index[body], index.get(other)
-            d = self.axis_distance(other, a[:, i], b[:, i], env, *(
-                (a[:, k], b[:, k]) if k is not None else ()))
+            if k is None and other.startswith("obstacle ") and below is not None:
+                name = other.removeprefix("obstacle ")
+                ob = next(ob for ob in env.obstacles if ob.name == name)
+                d = _obstacle(ob, a[:, i], b[:, i], below + r[i])
+            else:
+                d = self.axis_distance(other, a[:, i], b[:, i], env, *(
+                    (a[:, k], b[:, k]) if k is not None else ()))
             values.append(d - r[i] - (r[k] if k is not None else 0.0))
         s = a.shape[0]
         return Clearances(tuple(labels), np.array(values).T.reshape(s, len(values)))
@@ -212,9 +224,22 @@ class RobotBodies:
         return _obstacle(next(ob for ob in env.obstacles if ob.name == name), a, b)
 
 
-def _obstacle(ob, a, b) -> np.ndarray:
+def _obstacle(ob, a, b, exact_below: float | None = None) -> np.ndarray:
+    """Distance of segments a-b (S, 3) to an obstacle; with `exact_below`, for a box or a
+    cylinder exact only where it is below that, elsewhere a lower bound >= exact_below."""
     if ob.kind is ShapeKind.SPHERE:
         return distance.point_segment(ob.centre, a, b) - ob.size_m[0]
+    if exact_below is not None:
+        size = np.asarray(ob.size_m, float)
+        reach = (np.linalg.norm(size / 2) if ob.kind is ShapeKind.BOX
+                 else np.hypot(size[0], size[1] / 2))  # circumscribed sphere's radius
+        bound = distance.point_segment(ob.centre, a, b) - reach
+        near = ~(bound >= exact_below)  # and non-finite ones
+        if not near.all():
+            out = np.array(bound, dtype=float)
+            if near.any():
+                out[near] = _obstacle(ob, a[near], b[near])
+            return out
     if ob.kind is ShapeKind.BOX:
         return distance.segment_box(a, b, ob.rotation, ob.centre, np.asarray(ob.size_m) / 2)
     return distance.segment_cylinder(a, b, ob.rotation, ob.centre, ob.size_m[0],
@@ -244,23 +269,43 @@ class Clearances:
 
 
 _FK_MAPS: dict = {}
+_FK_LOCK = threading.Lock()  # a buffer holds its argument pointers: one call at a time
+
+
+def _fk_buffer(fk: ca.Function, s: int):
+    """(buffer, trigger, output sizes) of fk with dense outputs mapped over s samples: its
+    results are written straight into numpy arrays (a DM's conversion cost more than the
+    evaluation), the same values as fk's."""
+    sym = fk.sx_in() if fk.is_a("SXFunction") else fk.mx_in()
+    dense = ca.Function(f"{fk.name()}_dense", sym, [ca.densify(o) for o in fk.call(sym)])
+    buf, trigger = dense.map(s).buffer()
+    return buf, trigger, [dense.numel_out(k) for k in range(dense.n_out())]
 
 
 def frames_at(model, q: np.ndarray, rho) -> tuple[np.ndarray, np.ndarray]:
     """World frames (S, n + 1, 4, 4) and end-effector frames (S, 4, 4) at joint positions
     q (S, n) from a `ChainModel`; rho (n_rho,) for all or (S, n_rho), one per sample."""
-    q = np.atleast_2d(np.asarray(q, float))
+    q = np.ascontiguousarray(np.atleast_2d(np.asarray(q, float)))
     s, n = q.shape
     rho = np.asarray(rho, float)
+    rho = np.ascontiguousarray(np.broadcast_to(rho, (s, rho.shape[-1])))
     key = (id(model.fk), s)
-    fk = _FK_MAPS.get(key)
-    if fk is None or fk[0] is not model.fk:
-        if len(_FK_MAPS) > 64:
-            _FK_MAPS.clear()
-        fk = _FK_MAPS[key] = (model.fk, model.fk.map(s))
-    fr, ee = fk[1](q.T, rho.T if rho.ndim == 2 else rho)
-    fr = np.asarray(fr).reshape(4, s, n + 1, 4).transpose(1, 2, 0, 3)
-    ee = np.asarray(ee).reshape(4, s, 4).transpose(1, 0, 2)
+    with _FK_LOCK:
+        fk = _FK_MAPS.get(key)
+        if fk is None or fk[0] is not model.fk:
+            if len(_FK_MAPS) > 64:
+                _FK_MAPS.clear()
+            fk = _FK_MAPS[key] = (model.fk, *_fk_buffer(model.fk, s))
+        _, buf, trigger, sizes = fk
+        # column-major results: (columns, 4) row-major
+        fr, ee = np.empty((sizes[0] * s // 4, 4)), np.empty((sizes[1] * s // 4, 4))
+        buf.set_arg(0, memoryview(q))
+        buf.set_arg(1, memoryview(rho))
+        buf.set_res(0, memoryview(fr))
+        buf.set_res(1, memoryview(ee))
+        trigger()
+    fr = fr.T.reshape(4, s, n + 1, 4).transpose(1, 2, 0, 3)
+    ee = ee.T.reshape(4, s, 4).transpose(1, 0, 2)
     return fr, ee
 
 

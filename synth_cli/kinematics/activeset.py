@@ -80,8 +80,9 @@ def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
     q = trajectory_ik(problem, kin, rho, kq, kqd, kqdd)[0]
     if not np.all(np.isfinite(q)):
         return set()
-    cl = problem.clearances(q, rho)
-    low = cl.minimum() < problem.environment.safety_distance_m + NLP_MARGIN_M / 2
+    bound = problem.environment.safety_distance_m + NLP_MARGIN_M / 2
+    cl = problem.clearances(q, rho, below=bound)
+    low = cl.minimum() < bound
     return {label for label, bad in zip(cl.labels, low) if bad}
 
 

@@ -367,12 +367,13 @@ class Loop2Problem:
         return bool(self.bodies.self_pairs) or (not self.environment.empty
                                                 and len(self.bodies.bodies) > 0)
 
-    def clearances(self, q: np.ndarray, rho: np.ndarray):
+    def clearances(self, q: np.ndarray, rho: np.ndarray, below: float | None = None):
         """Exact `Clearances` of every checked pair at joint positions q (S, n) (the
-        problem's joint coordinates)."""
+        problem's joint coordinates); with `below`, exact where below it (for checks that
+        only ask which fall below: `RobotBodies.clearances`)."""
         from ..bodies import frames_at
         a, b = self.bodies.endpoints(*frames_at(self.model, q, rho))
-        return self.bodies.clearances(a, b, self.environment)
+        return self.bodies.clearances(a, b, self.environment, below=below)
 
     @cached_property
     def clearance_thresholds(self) -> np.ndarray:

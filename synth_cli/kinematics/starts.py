@@ -119,8 +119,9 @@ def _collision(problem: Loop2Problem, rho, q) -> np.ndarray:
     count, m, n = q.shape
     frames, t_ee = frames_at(problem.model, q.reshape(-1, n), np.repeat(rho, m, axis=0))
     a, b = problem.bodies.endpoints(frames, t_ee)
-    values = problem.bodies.clearances(a, b, problem.environment).values
-    short = np.maximum(problem.environment.safety_distance_m - values, 0.0)
+    safety = problem.environment.safety_distance_m
+    values = problem.bodies.clearances(a, b, problem.environment, below=safety).values
+    short = np.maximum(safety - values, 0.0)
     with np.errstate(invalid="ignore"):
         out = short.reshape(count, m, -1).sum(axis=(1, 2))
     return np.where(np.isfinite(out), out, np.inf)

@@ -35,7 +35,7 @@ def test_clearances_below_are_exact_below_and_bounds_above():
             low = fin & (exact < below)
             assert np.array_equal(fast[low], exact[low])
             assert np.all(fast[fin & ~low] >= below)
-            assert np.all(fast[fin] <= exact[fin] + 1e-15)
+            assert np.all(fast[fin] <= exact[fin] + 1e-12)  # a bound, up to rounding
             shortcut += int(np.sum(fast[fin] != exact[fin]))
     assert shortcut > 100  # the bound replaced exact values
 

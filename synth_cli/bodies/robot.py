@@ -172,8 +172,9 @@ class RobotBodies:
         moving body against the floor and the boundary of the installation space.
         `below` (m), for checks that only ask which clearances fall below it: a box or
         cylinder obstacle's clearance is then exact only where it is below `below`, and
-        elsewhere a lower bound that is >= `below` (the distance to the obstacle's
-        circumscribed sphere: the exact distance costs most of the checks' time)."""
+        elsewhere a lower bound that is >= `below` (the distance of the segment's bounding
+        box to a box, or of the segment to a cylinder's circumscribed sphere: the exact
+        distance costs most of the checks' time)."""
         with np.errstate(all="ignore"):  # non-finite configurations give non-finite values
             return self._clearances(a, b, env, radii, below)
 
@@ -226,15 +227,23 @@ class RobotBodies:
 
 def _obstacle(ob, a, b, exact_below: float | None = None) -> np.ndarray:
     """Distance of segments a-b (S, 3) to an obstacle; with `exact_below`, for a box or a
-    cylinder exact only where it is below that, elsewhere a lower bound >= exact_below."""
+    cylinder exact only where it is below that, elsewhere a lower bound >= exact_below (a
+    segment lies in its bounding box and a cylinder in its circumscribed sphere)."""
     if ob.kind is ShapeKind.SPHERE:
         return distance.point_segment(ob.centre, a, b) - ob.size_m[0]
     if exact_below is not None:
         size = np.asarray(ob.size_m, float)
-        reach = (np.linalg.norm(size / 2) if ob.kind is ShapeKind.BOX
-                 else np.hypot(size[0], size[1] / 2))  # circumscribed sphere's radius
-        bound = distance.point_segment(ob.centre, a, b) - reach
-        near = ~(bound >= exact_below)  # and non-finite ones
+        if ob.kind is ShapeKind.BOX:  # the distance between the segment's bounding box
+            # (in the box frame) and the box
+            u, v = (a - ob.centre) @ ob.rotation, (b - ob.centre) @ ob.rotation
+            half = size / 2
+            gap = np.maximum(np.maximum(np.minimum(u, v) - half, -half - np.maximum(u, v)),
+                             0.0)
+            bound = np.sqrt(np.sum(gap * gap, axis=-1))
+        else:  # the distance to the circumscribed sphere
+            bound = distance.point_segment(ob.centre, a, b) - np.hypot(size[0], size[1] / 2)
+        # a bound <= 0 says nothing about the depth inside; non-finite ones are exact too
+        near = ~((bound >= exact_below) & (bound > 0))
         if not near.all():
             out = np.array(bound, dtype=float)
             if near.any():

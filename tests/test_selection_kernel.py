@@ -142,3 +142,16 @@ def test_ga_takes_the_same_path_with_and_without_the_kernel(cat, monkeypatch):
     assert (fast.generations, fast.n_evaluations) == (slow.generations, slow.n_evaluations)
     assert fast.closest == slow.closest
     np.testing.assert_array_equal(fast.population, slow.population)
+
+
+def test_describe_reports_the_evaluation_exactly(cat):
+    pr, rng = _random_problem(cat, 11)
+    X = rng.integers(0, pr.space.upper, size=(60, pr.space.n_genes))
+    e = pr.evaluate(X)
+    designs = pr.describe(X, e)
+    for k, d in enumerate(designs):
+        assert d.genome == tuple(int(v) for v in X[k]) and type(d.genome[0]) is int
+        assert (d.mass_kg, d.energy_j, d.violation) == (float(e.mass_kg[k]),
+                                                        float(e.energy_j[k]), float(e.cv[k]))
+        assert d.feasible is bool(e.feasible[k])
+        assert d.constraints == tuple(zip(e.names, (float(v) for v in e.G[k])))

@@ -83,12 +83,11 @@ def run_ga(evaluate: Callable, upper, rng: np.random.Generator, *, population: i
         kids = _mutate(np.where(cross, mates, parents), upper, rate, rng)
         seen = set(_keys(X))
         for _ in range(5):                              # re-mutate duplicates
-            keys = _keys(kids)
-            dup = np.zeros(population, dtype=bool)
             batch = set()
-            for i, k in enumerate(keys):
-                dup[i] = k in seen or k in batch
-                batch.add(k)
+            # in the population or an earlier kid (a kid in the population need not join
+            # the batch: its later copies are in the population too)
+            dup = np.fromiter((k in seen or k in batch or batch.add(k) for k in _keys(kids)),
+                              dtype=bool, count=population)
             if not dup.any():
                 break
             kids[dup] = _mutate(kids[dup], upper, max(rate, 1.0 / n_genes), rng)

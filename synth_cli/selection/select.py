@@ -70,20 +70,24 @@ class DesignProblem:
         X = np.atleast_2d(np.asarray(X, dtype=np.int64))
         e = evaluation or self.evaluate(X)
         sp, cat = self.space, self.space.catalogs
+        # the evaluation's arrays as Python values once (feasible and cv are computed on
+        # every access)
+        mass, feasible, cv, G = (e.mass_kg.tolist(), e.feasible.tolist(), e.cv.tolist(),
+                                 e.G.tolist())
+        energy = None if e.energy_j is None else e.energy_j.tolist()
+        deflection = None if e.deflection_m is None else e.deflection_m.tolist()
         out = []
-        for k, x in enumerate(X):
+        for k, x in enumerate(X.tolist()):
             trans = [(cat.gears if t is JointType.R else cat.linear_drives)[x[2 * j + 1]].name
                      for j, t in enumerate(sp.types)]
             tubes = [(i + 1, cat.tubes.outer_diameters_m[x[2 * sp.n + 2 * m]],
                       cat.tubes.wall_thicknesses_m[x[2 * sp.n + 2 * m + 1]])
                      for m, i in enumerate(sp.tube_links)]
-            out.append(Design(tuple(int(v) for v in x),
-                              tuple(cat.motors[x[2 * j]].name for j in range(sp.n)),
-                              tuple(trans), tuple(tubes), float(e.mass_kg[k]),
-                              None if e.energy_j is None else float(e.energy_j[k]),
-                              bool(e.feasible[k]), float(e.cv[k]),
-                              tuple(zip(e.names, (float(v) for v in e.G[k]))),
-                              None if e.deflection_m is None else float(e.deflection_m[k])))
+            out.append(Design(tuple(x), tuple(cat.motors[x[2 * j]].name for j in range(sp.n)),
+                              tuple(trans), tuple(tubes), mass[k],
+                              None if energy is None else energy[k], feasible[k], cv[k],
+                              tuple(zip(e.names, G[k])),
+                              None if deflection is None else deflection[k]))
         return out
 
 

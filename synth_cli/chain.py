@@ -19,6 +19,7 @@ import enum
 import math
 import re
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Mapping, Union
 
 import numpy as np
@@ -216,9 +217,10 @@ class Chain:
     def types(self) -> str:
         return "".join(j.type.value for j in self.joints)
 
-    @property
+    @cached_property
     def params(self) -> tuple[str, ...]:
-        """Names of rho in order of first appearance: joints, then base, then end effector."""
+        """Names of rho in order of first appearance: joints, then base, then end effector
+        (computed once: the chain is frozen)."""
         names: list[str] = []
         for record in (*self.joints, self.base, self.ee):
             for value in record.entries().values():
@@ -226,7 +228,7 @@ class Chain:
                     names.append(value)
         return tuple(names)
 
-    @property
+    @cached_property
     def n_rho(self) -> int:
         return len(self.params)
 

@@ -127,6 +127,39 @@ def test_problem_key_follows_what_loop2_reads(planar):
     assert problems.problem_key(s, task, shorter) != key
 
 
+def test_a_round_with_other_body_sizes_adopts_the_nlp_and_solves_like_a_fresh_build(planar):
+    """Rounds 2 and 3 change the bodies' sizes: the new problem takes over the previous one's
+    NLP without clearance rows, keypoint functions and kinematics (`Loop2Problem.adopt`), and
+    gives exactly what a fresh build of that problem gives (warm and cold starts)."""
+    task, traj = planar
+    s = examples.planar_rrr()
+    sized = dataclasses.replace(task, bodies=dataclasses.replace(
+        task.bodies, sizes_m=(("link1", 0.035, 0.0), ("link2", 0.03, 0.0))))
+    assert problems.problem_key(s, sized, traj) != problems.problem_key(s, task, traj)
+    assert problems.problem_key(s, sized, traj, bodies=False) == \
+        problems.problem_key(s, task, traj, bodies=False)
+    links = NominalLinks((3.0, 2.0, 1.0), (0.0, 1.0, 0.8))
+    problems.clear()
+    first = synthesize(s, task, np.random.default_rng(3), trajectory=traj)
+    p1, k1, _ = problems.cached_problem(s, task, traj)
+    adopted = [synthesize(s, sized, None, trajectory=traj, links=links,
+                          warm_start=first.candidates),
+               synthesize(s, sized, np.random.default_rng(5), trajectory=traj, links=links)]
+    p2, k2, _ = problems.cached_problem(s, sized, traj)
+    assert p2 is not p1 and p2.n_clearance == p1.n_clearance > 0
+    assert p2.nlp_free is p1.nlp_free and p2._local is p1._local and k2 is k1
+    assert p2.bodies.bodies != p1.bodies.bodies  # its own clearance rows
+    problems.clear()
+    fresh = [synthesize(s, sized, None, trajectory=traj, links=links,
+                        warm_start=first.candidates)]
+    problems.clear()
+    fresh.append(synthesize(s, sized, np.random.default_rng(5), trajectory=traj, links=links))
+    p3, _, _ = problems.cached_problem(s, sized, traj)
+    assert p3.nlp_free is not p1.nlp_free
+    for a, b in zip(adopted, fresh):
+        _same(a, b)
+
+
 # -- warm starts --------------------------------------------------------------------------------
 def test_warm_start_with_unchanged_links_returns_the_same_designs(scara):
     """The start is rebuilt from the candidate alone (rho, keypoint q in the problem's joint

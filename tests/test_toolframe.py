@@ -43,3 +43,27 @@ def test_tool_frame_z_is_the_world_z_for_every_structure(dof):
 def test_3t3r_keeps_the_last_joint_frame():
     ee = tool_placement(None, None, TaskDoF.GENERAL, (0.0, 0.0, 0.1))
     assert ee == Placement(z=0.1) and realign(ee, None, None, TaskDoF.GENERAL) is ee
+
+
+def test_alignment_memo_and_cached_chain_params_equal_a_fresh_computation():
+    """`alignment` keeps one forward kinematics per bare chain and `Chain.params` is computed
+    once per (frozen) chain: both give what a fresh build gives, also for chains that differ
+    only in their end effector or base (free entries there are parameters too)."""
+    import dataclasses
+
+    from synth_cli.kinematics.toolframe import UP, alignment
+
+    s = next(s for s in enumerate_structures(TaskDoF.SCHOENFLIES) if s.name in RHO_DEPENDENT)
+    chain = s.chain(base=Placement(yaw=0.3))
+    rho = np.linspace(-0.4, 0.4, chain.n_rho)
+    for ee in (Placement(), Placement(x=0.1, yaw=0.7)):
+        other = dataclasses.replace(chain, ee=ee)
+        _, t = build_model(dataclasses.replace(other, ee=Placement())).fk(np.zeros(chain.n), rho)
+        up = np.asarray(t.full())[:3, :3].T @ UP
+        rot = alignment(other, rho)
+        assert np.array_equal(rot[:, 2], up / np.linalg.norm(up))
+        assert np.array_equal(alignment(other, rho), rot)
+    free = dataclasses.replace(chain, base=Placement(x="base_x", yaw="base_yaw"),
+                               ee=Placement(z="tool_z"))
+    assert chain.params + ("base_x", "base_yaw", "tool_z") == free.params
+    assert free.n_rho == chain.n_rho + 3 and chain.params == s.chain().params

@@ -53,10 +53,13 @@ def mode() -> str:
     return value
 
 
-def _entry(prefix: str, f: ca.Function, flags=CFLAGS) -> tuple[str, str]:
-    """(cache entry name, key) of a keypoint function compiled with `flags`."""
+def _entry(prefix: str, f: ca.Function, flags=CFLAGS, serialized: str | None = None
+           ) -> tuple[str, str]:
+    """(cache entry name, key) of a keypoint function compiled with `flags` (`serialized`:
+    f.serialize(), when the caller has it already)."""
     name = f"{prefix}_{f.name()}" + ("" if flags == CFLAGS else "_quick")
-    return name, library_key(f.serialize(), "external", " ".join(flags))
+    return name, library_key(serialized if serialized is not None else f.serialize(),
+                             "external", " ".join(flags))
 
 
 def _build(f: ca.Function, so: Path, flags=CFLAGS) -> None:
@@ -107,12 +110,13 @@ def kernels(prefix: str, local: dict[str, ca.Function], how: str | None = None,
     out = dict(local)
     for name in COMPILED:
         f = local[name]
-        present = [flags for flags in (CFLAGS, CFLAGS_QUICK)
-                   if cache.check(*_entry(prefix, f, flags)) != "absent"]
+        serialized = f.serialize()  # once: megabytes for a 6-joint chain
+        entries = {flags: _entry(prefix, f, flags, serialized) for flags in (CFLAGS, CFLAGS_QUICK)}
+        present = [flags for flags, e in entries.items() if cache.check(*e) != "absent"]
         flags = present[0] if present else build_flags
         if flags is None:
             continue
-        entry, key = _entry(prefix, f, flags)
+        entry, key = entries.get(flags) or _entry(prefix, f, flags, serialized)
         t0 = time.perf_counter()
         try:
             so = cache.get(entry, key, lambda path, f=f, flags=flags: _build(f, path, flags))

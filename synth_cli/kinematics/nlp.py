@@ -490,6 +490,39 @@ class Loop2Problem:
         return self._build(()) if self.n_clearance else self.nlp
 
     @cached_property
+    def _kernels(self) -> dict[str, ca.Function]:
+        """`_local` with the compiled keypoint functions where the mode allows (looked up
+        once per problem, not per NLP: a look-up serializes the functions)."""
+        return kernels(self.chain_key, self._local)
+
+    # what depends neither on the bodies nor on the environment (nor on the links, the NLP's
+    # parameters), with the NLP without clearance rows when both problems have such rows, or
+    # every NLP when neither has any (`adopt`)
+    SHARED = ("_local", "_kernels", "_tau_map", "_linear", "kin", "task_inputs",
+              "keypoint_data", "heading_axis", "plane")
+    SHARED_FREE = ("nlp_free", "warm_solver_free")
+    SHARED_ALL = ("nlp", "nlp_free", "warm_solver", "warm_solver_free")
+
+    def adopt(self, donor: "Loop2Problem") -> None:
+        """Take over the parts `donor` has built that are the same for this problem: `donor`
+        is the problem of the same structure, task and trajectory except for the bodies and
+        the environment (the pipeline's rounds 2 and 3 change the bodies' sizes; the caller,
+        `problems.cached_problem`, checks the keys). The same objects, hence the same NLPs,
+        iterations and optima as when built anew."""
+        for name in self.SHARED:
+            if name in donor.__dict__:
+                self.__dict__[name] = donor.__dict__[name]
+        if not donor._specs or bool(self.n_clearance) != bool(donor.n_clearance):
+            return  # nothing built (a structure without screened starts), or other NLPs
+        names, spec = (self.SHARED_FREE, ()) if self.n_clearance else (self.SHARED_ALL, None)
+        if spec not in donor._specs:
+            return
+        self._specs[spec] = donor._specs[spec]
+        for name in names:
+            if name in donor.__dict__:
+                self.__dict__[name] = donor.__dict__[name]
+
+    @cached_property
     def _subsets(self) -> dict:
         return {}
 
@@ -582,7 +615,7 @@ class Loop2Problem:
         and the separating planes of the self-collision rows `planes` (`nlp_rows`); its x is
         x (nx) followed by the planes' variables, keypoint-major."""
         n, m, nr = self.n, self.m, self.chain.n_rho
-        nrc, loc = nr + n, kernels(self.chain_key, self._local)
+        nrc, loc = nr + n, self._kernels
         neq = loc["g"].numel_out(0) - 2
         nw = pl.VARIABLES * len(planes)
         nx_all = self.nx + m * nw

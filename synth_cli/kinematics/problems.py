@@ -27,14 +27,24 @@ MAX_PROBLEMS = 2  # a worker runs one structure at a time; a 6-joint NLP holds ~
 
 _cache: collections.OrderedDict[tuple[str, str], tuple[Loop2Problem, BatchKinematics]] = \
     collections.OrderedDict()
+# per problem_key(bodies=False): the last problem of it, whose bodies-free parts a new problem
+# of the same key adopts (the pipeline's rounds 2 and 3: other body sizes)
+_donors: collections.OrderedDict[tuple[str, str], tuple[Loop2Problem, BatchKinematics]] = \
+    collections.OrderedDict()
 _lock = threading.Lock()
 _build_lock = threading.Lock()  # a cached problem may reach two threads before its NLP exists
 
 
-def problem_key(structure: Structure, task: Task, traj: Trajectory) -> tuple[str, str]:
+def problem_key(structure: Structure, task: Task, traj: Trajectory, *,
+                bodies: bool = True) -> tuple[str, str]:
+    """(structure name, SHA-256 of what loop 2 reads); bodies=False: without the bodies and
+    the environment (the key of what `Loop2Problem.adopt` shares)."""
     loop2_task = dataclasses.replace(task, name="", source=None, seed=0,
                                      catalogs=type(task.catalogs)(),
                                      drivetrain=type(task.drivetrain)())
+    if not bodies:
+        loop2_task = dataclasses.replace(loop2_task, bodies=type(task.bodies)(),
+                                         environment=type(task.environment)())
     h = hashlib.sha256(repr(structure).encode())
     h.update(repr(loop2_task).encode())
     for a in (traj.t_s, traj.position_m, traj.rotation, traj.twist, traj.twist_rate):
@@ -55,15 +65,26 @@ def cached_problem(structure: Structure, task: Task, traj: Trajectory
             return hit[0], hit[1], 0.0
     t0 = time.perf_counter()
     problem = Loop2Problem(structure, task, traj)
+    free_key = problem_key(structure, task, traj, bodies=False)
+    with _lock:
+        donor = _donors.get(free_key)
     # the NLPs are built when a start needs them (`build_nlp`): a structure without a
     # screened start never builds (nor compiles) one
-    kin = BatchKinematics(problem)
+    if donor is not None:
+        problem.adopt(donor[0])
+        kin = donor[1]  # the chain's kinematics only
+    else:
+        kin = BatchKinematics(problem)
     build_s = time.perf_counter() - t0
     with _lock:
         _cache[key] = (problem, kin)
         _cache.move_to_end(key)
         while len(_cache) > MAX_PROBLEMS:
             _cache.popitem(last=False)
+        _donors[free_key] = (problem, kin)
+        _donors.move_to_end(free_key)
+        while len(_donors) > MAX_PROBLEMS:
+            _donors.popitem(last=False)
     return problem, kin, build_s
 
 
@@ -82,3 +103,4 @@ def build_nlp(problem: Loop2Problem) -> float:
 def clear() -> None:
     with _lock:
         _cache.clear()
+        _donors.clear()

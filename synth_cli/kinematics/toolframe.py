@@ -11,6 +11,9 @@ the task's plane instead of off it when the last frame is turned against the tas
 
 from __future__ import annotations
 
+import dataclasses
+from functools import lru_cache
+
 import numpy as np
 
 from ..chain import Placement, rpy_of
@@ -31,14 +34,19 @@ def heading_axis(up) -> np.ndarray:
     raise AssertionError("unreachable: two unit axes cannot both be near vertical")
 
 
+@lru_cache(maxsize=64)
+def _bare_fk(bare):
+    """The forward kinematics of a chain (built once per chain: the SX graph of a chain costs
+    some milliseconds, its evaluation microseconds)."""
+    return build_model(bare).fk
+
+
 def alignment(chain, rho, heading=None) -> np.ndarray:
     """R_align: columns (h, up x h, up) with `up` the world z axis in the last joint frame of
     `chain` (its end-effector placement ignored) at q = 0 and rho, and h the horizontal part
     of `heading` (default: `heading_axis(up)`), both in that frame."""
-    import dataclasses
-
     bare = dataclasses.replace(chain, ee=Placement())
-    _, t_ee = build_model(bare).fk(np.zeros(chain.n), np.asarray(rho, dtype=float))
+    _, t_ee = _bare_fk(bare)(np.zeros(chain.n), np.asarray(rho, dtype=float))
     up = np.asarray(t_ee.full())[:3, :3].T @ UP
     up /= np.linalg.norm(up)
     if heading is None:

@@ -11,7 +11,8 @@ import pytest
 
 from synth_cli.dof import TaskDoF
 from synth_cli.kinematics import ResultStatus, SolverStatus, examples, synthesize
-from synth_cli.kinematics.nlp import CONDITION_MARGIN, SIZE_SMOOTHING_M, mu_bound, select_keypoints
+from synth_cli.kinematics.nlp import (CONDITION_MARGIN, SIZE_SMOOTHING_M, Loop2Problem, mu_bound,
+                                      select_keypoints)
 from synth_cli.symbolic import build_model
 from synth_cli.task import build_trajectory, load_task, parse_task
 
@@ -220,3 +221,40 @@ def test_nominal_tube_inertia_matches_barycentric_rod():
     m = 3.0 * length
     ic = np.diag([0.0, m * 0.4**2 / 12, m * 0.4**2 / 12])
     assert np.allclose(delta[:10], barycentric_to_delta(m, (0.2, 0, 0), ic), atol=1e-12)
+
+
+def test_trajectory_ik_memo_returns_the_computation_and_copies():
+    """`trajectory_ik` keeps its last results per BatchKinematics: a repeated call returns
+    exactly what the computation returns, as copies (changing them changes nothing kept),
+    and other keypoint values or another problem are computed anew."""
+    from synth_cli.kinematics import ik
+    from synth_cli.kinematics.problems import cached_problem
+
+    task = load_task(TASKS / "planar_pick_place.yaml")
+    traj = build_trajectory(task)
+    result = synthesize(examples.planar_rrr(), task, np.random.default_rng(3), trajectory=traj)
+    problem, kin, _ = cached_problem(examples.planar_rrr(), task, traj)
+    cand = result.candidates[0]
+    idx = problem.kp.index
+    shift = np.array([c.offset - p.offset for c, p in zip(cand.chain.joints,
+                                                          problem.chain.joints)])
+    args = (cand.rho_vector, cand.q[idx] + shift, cand.qd[idx], cand.qdd[idx])
+    direct = ik._trajectory_ik(problem, kin, *args)
+    first = ik.trajectory_ik(problem, kin, *args)
+    for a in first:
+        a[:] = np.nan  # the memo keeps its own copy
+    again = ik.trajectory_ik(problem, kin, *args)
+    assert all(np.array_equal(a, b) for a, b in zip(direct, again))
+    moved = (args[0], args[1] + 1e-3, args[2], args[3])
+    assert not np.array_equal(ik.trajectory_ik(problem, kin, *moved)[0], direct[0])
+    calls = []
+    real = ik._trajectory_ik
+    ik._trajectory_ik = lambda *a: calls.append(a[0]) or real(*a)
+    try:
+        ik.trajectory_ik(problem, kin, *args)
+        assert not calls  # a hit
+        other = Loop2Problem(examples.planar_rrr(), task, traj)
+        again = ik.trajectory_ik(other, kin, *args)
+        assert calls == [other] and all(np.array_equal(a, b) for a, b in zip(direct, again))
+    finally:
+        ik._trajectory_ik = real

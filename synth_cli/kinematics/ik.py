@@ -12,11 +12,13 @@ import casadi as ca
 import numpy as np
 
 from ..dof import TaskDoF
+from .kernels import batch_kernels
 from .result import TrajectoryCheck
 
 POSE_TOLERANCE = 1e-8  # m and rad, along the whole trajectory
 MAX_STEP = 0.3  # largest Newton step per joint (rad or m)
 CLEARANCE_TOLERANCE = 1e-6  # m: the exact check accepts clearances this much below the safety
+IK_MEMO = 8  # trajectory_ik results kept per BatchKinematics (a structure has 8 starts)
 
 
 class BatchKinematics:
@@ -24,18 +26,22 @@ class BatchKinematics:
 
     One mapped CasADi call per batch, numpy arrays bound by pointer (`Function.buffer()`), no
     DM conversion: C-ordered (P, k) arrays are CasADi's k x P blocks. The functions have dense
-    outputs (the buffer receives nonzeros)."""
+    outputs (the buffer receives nonzeros) and are compiled code where the compiled-code cache
+    and `SYNTH_LOOP2_CODEGEN` allow (`kernels.batch_kernels`), equal to the VM bit for bit."""
 
-    def __init__(self, problem):
+    def __init__(self, problem, how: str | None = None):
         self.problem = problem
         self.n = problem.n
         self._buffers: dict[tuple[str, int], tuple] = {}
+        self._ik_memo: dict[bytes, tuple] = {}  # trajectory_ik's last results
         self._lock = threading.Lock()  # a buffer holds its argument pointers: one call at a time
         s = problem.model.sym
         kin = problem.kin(s.q, s.rho)
         self._f = {"kin": ca.Function("kin_dense", [s.q, s.rho], [ca.densify(v) for v in kin]),
                    "jdq": ca.Function("jdq_dense", [s.q, s.qd, s.rho],
                                       [ca.densify(problem.jdq(s.q, s.qd, s.rho))])}
+        # compiled where SYNTH_LOOP2_CODEGEN allows (kinematics/kernels.py): the same values
+        self._f = batch_kernels(problem.chain_key, self._f, how)
 
     def _call(self, name: str, args: list[np.ndarray], outs: list[np.ndarray]) -> None:
         key = (name, args[0].shape[0])
@@ -173,7 +179,24 @@ def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate):
 
 def trajectory_ik(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
     """q, qd, qdd on all samples, from second-order predictions at the nearest keypoint;
-    samples that do not converge are redone by continuation from the previous sample."""
+    samples that do not converge are redone by continuation from the previous sample. The
+    last few results are kept (per `kin`): the active set's check of a start's optimum and
+    the candidate made from it ask for the same one; a hit returns copies."""
+    arrays = [np.asarray(a, dtype=np.float64) for a in (rho, kq, kqd, kqdd)]
+    key = b"".join(repr(a.shape).encode() + a.tobytes() for a in arrays)
+    with kin._lock:
+        hit = kin._ik_memo.get(key)
+    if hit is not None and hit[0] is problem:
+        return tuple(a.copy() for a in hit[1])
+    out = _trajectory_ik(problem, kin, rho, kq, kqd, kqdd)
+    with kin._lock:
+        if len(kin._ik_memo) >= IK_MEMO:
+            kin._ik_memo.pop(next(iter(kin._ik_memo)))
+        kin._ik_memo[key] = (problem, tuple(a.copy() for a in out))
+    return out
+
+
+def _trajectory_ik(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
     traj, kp = problem.traj, problem.kp
     nearest = np.abs(traj.t_s[:, None] - kp.t_s[None, :]).argmin(axis=1)
     dt = (traj.t_s - kp.t_s[nearest])[:, None]

@@ -199,36 +199,31 @@ _LOOP2_CHILD = """
 import sys, warnings, numpy as np
 from synth_cli.errors import CacheWarning
 from synth_cli.kinematics import examples, kernels
-from synth_cli.kinematics.ik import BatchKinematics
 from synth_cli.kinematics.nlp import Loop2Problem
 from synth_cli.task import build_trajectory, load_task
 task = load_task(sys.argv[1])
 problem = Loop2Problem(examples.planar_rrr(), task, build_trajectory(task))
 with warnings.catch_warnings(record=True) as caught:
     warnings.simplefilter("always")
-    kin = BatchKinematics(problem, "cached")
     loc = kernels.kernels(problem.chain_key, problem._local, "cached")
-vm = BatchKinematics(problem, "off")
+same = all(loc[k].class_name() != problem._local[k].class_name() for k in kernels.COMPILED)
 rng = np.random.default_rng(2)
-q, rho = rng.uniform(-2, 2, (50, problem.n)), rng.uniform(problem.rho_lo, problem.rho_hi)
-same = all(np.array_equal(a, b) for a, b in zip(vm.pose_jacobian(q, rho),
-                                                kin.pose_jacobian(q, rho)))
-same &= all(loc[k].class_name() != problem._local[k].class_name() for k in kernels.COMPILED)
-args = [rng.uniform(-1, 1, problem._local["hess"].size_in(i)) for i in range(8)]
-args[5] = problem.task_inputs
-same &= all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in
-            zip(problem._local["hess"].call(args), loc["hess"].call(args)))
+for name in kernels.COMPILED:
+    f = problem._local[name]
+    args = [rng.uniform(-1, 1, f.size_in(i)) for i in range(f.n_in())]
+    args[5] = problem.task_inputs
+    same &= all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in
+                zip(f.call(args), loc[name].call(args)))
 print(sum(issubclass(w.category, CacheWarning) for w in caught), same)
 """
 
 
 def test_loop2_entries_damaged_are_rebuilt_and_give_the_virtual_machine_values(tmp_path):
-    """Loop 2's entries (a small chain's keypoint Jacobian and Hessian at -O1, the batched
-    kinematics of its starts and inverse kinematics), built here without being loaded, then
-    64 bytes flipped in each: a fresh process rebuilds each one with a warning and computes
-    exactly the virtual machine's values; the next process loads them without a warning."""
+    """Loop 2's entries as a default (`quick`) run writes them for a small chain (keypoint
+    Jacobian and Hessian at -O0), built here without being loaded, then 64 bytes flipped in
+    each: a fresh process rebuilds each one with a warning and computes exactly the virtual
+    machine's values; the next process loads them without a warning."""
     from synth_cli.kinematics import examples, kernels
-    from synth_cli.kinematics.ik import BatchKinematics
     from synth_cli.kinematics.nlp import Loop2Problem
     from synth_cli.task import build_trajectory, load_task
 
@@ -236,17 +231,17 @@ def test_loop2_entries_damaged_are_rebuilt_and_give_the_virtual_machine_values(t
     task = load_task(task_file)
     problem = Loop2Problem(examples.planar_rrr(), task, build_trajectory(task))
     cache = CodeCache(tmp_path / "codegen")
-    functions = [problem._local[k] for k in kernels.COMPILED]
-    functions += list(BatchKinematics(problem, "off")._f.values())
-    built = [cache.get(*kernels._entry(problem.chain_key, f),
-                       lambda path, f=f: kernels._build(f, path)) for f in functions]
+    flags = kernels.CFLAGS_QUICK
+    built = [cache.get(*kernels._entry(problem.chain_key, f, flags),
+                       lambda path, f=f: kernels._build(f, path, flags))
+             for f in (problem._local[k] for k in kernels.COMPILED)]
     digests = [file_sha256(so) for so in built]
     for so in built:
         _flip_64_bytes(so)
     root = str(Path(__file__).resolve().parent.parent)
     env = dict(os.environ, SYNTH_CACHE_DIR=str(tmp_path),
                PYTHONPATH=os.pathsep.join(filter(None, [root, os.environ.get("PYTHONPATH")])))
-    for warned in ("4 True", "0 True"):
+    for warned in ("2 True", "0 True"):
         proc = subprocess.run([sys.executable, "-c", _LOOP2_CHILD, str(task_file)], env=env,
                               capture_output=True, text=True, timeout=300)
         assert proc.returncode == 0, proc.stderr

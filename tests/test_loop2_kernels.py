@@ -89,25 +89,13 @@ def test_compiled_kernels_equal_the_virtual_machine_bit_for_bit(tmp_path):
 
 
 @needs_cc
-def test_quick_mode_compiles_small_chains_at_O1_big_ones_at_O0_bit_for_bit_and_prefers_O1(
-        tmp_path, monkeypatch):
-    """The default `quick`: a chain with at least QUICK_MIN_INSTRUCTIONS instructions (here
-    lowered so that the SCARA counts as big; the 6-joint 3T3R chains have 24-49 k) is compiled
-    at -O0, a smaller one at -O1, both equal to the virtual machine bit for bit; `cached`
-    never compiles, and an -O1 entry (synth prepare) is used before -O0."""
+def test_quick_mode_compiles_at_O0_bit_for_bit_and_prefers_O1(tmp_path):
+    """The default `quick` compiles every chain (also the small 2T1R and 3T1R ones) at -O0,
+    equal to the virtual machine bit for bit; `cached` never compiles, and an -O1 entry
+    (synth prepare) is used before -O0."""
     task = _task("scara_pick_place.yaml")
     problem = Loop2Problem(examples.scara_rrpr(), task, build_trajectory(task))
-    local, small_dir = problem._local, tmp_path / "small"
-    size = sum(local[k].n_instructions() for k in kernels.COMPILED)
-    assert size < kernels.QUICK_MIN_INSTRUCTIONS
-    out = kernels.kernels("scara", local, "cached", CodeCache(small_dir))
-    assert all(out[k] is local[k] for k in local) and not list(small_dir.glob("*.so"))
-    small = kernels.kernels("scara", local, "quick", CodeCache(small_dir))
-    assert sorted(p.name.split("_")[2] for p in small_dir.glob("scara_*.so")) == ["hess", "jac"]
-    assert not any("_quick_" in p.name for p in small_dir.glob("scara_*.so"))
-    _assert_bit_equal(problem, small, 4)
-    monkeypatch.setattr(kernels, "QUICK_MIN_INSTRUCTIONS", size)
-    cache = CodeCache(tmp_path)
+    local, cache = problem._local, CodeCache(tmp_path)
     out = kernels.kernels("scara", local, "cached", cache)
     assert all(out[k] is local[k] for k in local) and not list(tmp_path.glob("*.so"))
     quick = kernels.kernels("scara", local, "quick", cache)
@@ -116,7 +104,6 @@ def test_quick_mode_compiles_small_chains_at_O1_big_ones_at_O0_bit_for_bit_and_p
     assert all("_quick_" in p.name for p in tmp_path.glob("scara_*.so"))
     _assert_bit_equal(problem, quick, 5)
     # `cached` now loads the -O0 entries; after an -O1 build every mode loads -O1
-    monkeypatch.setattr(kernels, "QUICK_MIN_INSTRUCTIONS", 10**9)
     loaded = kernels.kernels("scara", local, "cached", cache)
     assert all(loaded[k].class_name() == quick[k].class_name() for k in kernels.COMPILED)
     picked = []
@@ -152,38 +139,6 @@ def test_solve_with_compiled_kernels_equals_the_virtual_machine(tmp_path, monkey
         [(s.status, s.iterations, s.objective) for s in on.starts]
     assert [c.objectives for c in off.candidates] == [c.objectives for c in on.candidates]
     assert np.array_equal(off.candidates[0].q, on.candidates[0].q)
-
-
-@needs_cc
-@pytest.mark.parametrize("case", [("planar_pick_place.yaml", examples.planar_rrr),
-                                  ("scara_pick_place.yaml", examples.scara_rrpr)])
-def test_compiled_batch_kinematics_equal_the_virtual_machine_bit_for_bit(case, tmp_path,
-                                                                         monkeypatch):
-    """The batched kinematics of the starts and the inverse kinematics (`BatchKinematics`):
-    `quick` compiles them (-O1), `cached` loads them, `off` keeps the virtual machine; poses,
-    Jacobians and Jd qd equal the virtual machine's bit for bit for batches of 1, 37 and 1000
-    configurations (one rho for all and one per configuration)."""
-    from synth_cli.kinematics.ik import BatchKinematics
-
-    task_file, make = case
-    task = _task(task_file)
-    problem = Loop2Problem(make(), task, build_trajectory(task))
-    monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
-    vm = BatchKinematics(problem, "off")
-    assert not list(tmp_path.rglob("*.so"))
-    compiled = BatchKinematics(problem, "quick")
-    assert len(list(tmp_path.rglob(f"{problem.chain_key}_*_dense_*.so"))) == 2
-    loaded = BatchKinematics(problem, "cached")
-    rng = np.random.default_rng(8)
-    for kin in (compiled, loaded):
-        assert all(kin._f[k].class_name() != vm._f[k].class_name() for k in vm._f)
-        for count in (1, 37, 1000):
-            q, qd = rng.uniform(-3, 3, (count, problem.n)), rng.uniform(-2, 2, (count, problem.n))
-            rho = rng.uniform(problem.rho_lo, problem.rho_hi, (count, problem.rho_lo.size))
-            for r in (rho, rho[0]):
-                for a, b in zip(vm.pose_jacobian(q, r), kin.pose_jacobian(q, r)):
-                    assert np.array_equal(a, b)
-                assert np.array_equal(vm.jdot_qd(q, qd, r), kin.jdot_qd(q, qd, r))
 
 
 def test_bad_mode_is_one_clear_error(monkeypatch):
@@ -231,7 +186,6 @@ def test_structure_without_screened_start_builds_no_nlp(tmp_path, monkeypatch):
 
     monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
     monkeypatch.setenv("SYNTH_LOOP2_CODEGEN", "quick")
-    monkeypatch.setattr(kernels, "QUICK_MIN_INSTRUCTIONS", 0)  # compile even the planar RRR
     base = _task()
     short = dataclasses.replace(base, link_lengths=dataclasses.replace(
         base.link_lengths, a_m=(-0.01, 0.01), d_m=(-0.01, 0.01)))

@@ -12,7 +12,6 @@ import casadi as ca
 import numpy as np
 
 from ..dof import TaskDoF
-from .kernels import batch_kernels
 from .result import TrajectoryCheck
 
 POSE_TOLERANCE = 1e-8  # m and rad, along the whole trajectory
@@ -26,10 +25,11 @@ class BatchKinematics:
 
     One mapped CasADi call per batch, numpy arrays bound by pointer (`Function.buffer()`), no
     DM conversion: C-ordered (P, k) arrays are CasADi's k x P blocks. The functions have dense
-    outputs (the buffer receives nonzeros) and are compiled code where the compiled-code cache
-    and `SYNTH_LOOP2_CODEGEN` allow (`kernels.batch_kernels`), equal to the VM bit for bit."""
+    outputs (the buffer receives nonzeros). They stay in CasADi's virtual machine: compiled at
+    -O1 they took half the time per call, but loop 2's CPU did not move measurably (the
+    Newton steps' numpy work dominates; docs/performance.md "Loop 2 of the small chains")."""
 
-    def __init__(self, problem, how: str | None = None):
+    def __init__(self, problem):
         self.problem = problem
         self.n = problem.n
         self._buffers: dict[tuple[str, int], tuple] = {}
@@ -40,8 +40,6 @@ class BatchKinematics:
         self._f = {"kin": ca.Function("kin_dense", [s.q, s.rho], [ca.densify(v) for v in kin]),
                    "jdq": ca.Function("jdq_dense", [s.q, s.qd, s.rho],
                                       [ca.densify(problem.jdq(s.q, s.qd, s.rho))])}
-        # compiled where SYNTH_LOOP2_CODEGEN allows (kinematics/kernels.py): the same values
-        self._f = batch_kernels(problem.chain_key, self._f, how)
 
     def _call(self, name: str, args: list[np.ndarray], outs: list[np.ndarray]) -> None:
         key = (name, args[0].shape[0])

@@ -12,17 +12,15 @@ no `-march=native` keep every operation as the virtual machine does it, so the r
 same bit for bit (tested) and a run gives the same answers with a cold or a warm cache.
 
 `SYNTH_LOOP2_CODEGEN` chooses what a run does with a chain whose functions are not in the
-cache: `quick` (default) compiles them before the structure's NLP is built, at gcc -O0 for
-chains with at least QUICK_MIN_INSTRUCTIONS SX instructions in the two functions (the 6-joint
-3T3R chains: 1-3 s of gcc, 2.5-3x faster than the virtual machine, which loop 2 of a feasible
-3T3R structure with bodies repays within the same run, docs/performance.md) and at -O1 for the
-smaller 2T1R and 3T1R chains (0.3-0.8 s of gcc, about as much as loop 2 of the structure's
-three rounds saves in the same run), so a rerun is compiled; `cached` never compiles;
-`compile` compiles what is missing at -O1 (as `synth prepare`: 5-18 s of gcc per 6-joint
-chain, 5-13x faster); `off` never uses compiled code. Every mode but `off` uses what is in the
-cache, -O1 before -O0. All flag sets give the virtual machine's values bit for bit, so the
-mode and the cache's state change the time only. The batched kinematics of the starts and
-the inverse kinematics along the trajectory (`batch_kernels`) follow the same modes, at -O1.
+cache: `quick` (default) compiles them at gcc -O0 before the structure's NLP is built (the
+6-joint 3T3R chains: 1-3 s of gcc, 2.5-3x faster than the virtual machine, which loop 2 of a
+feasible 3T3R structure with bodies repays within the same run; the 2T1R and 3T1R chains: about
+0.3 s, which their loop 2 repays within the same run as well, docs/performance.md "Loop 2 of
+the small chains"), so a rerun is compiled; `cached` never compiles; `compile` compiles what
+is missing at -O1 (as `synth prepare`: 5-18 s of gcc per 6-joint chain, 5-13x faster; no
+faster than -O0 for the small chains); `off` never uses compiled code. Every mode but `off`
+uses what is in the cache, -O1 before -O0. All flag sets give the virtual machine's values
+bit for bit, so the mode and the cache's state change the time only.
 """
 
 from __future__ import annotations
@@ -45,10 +43,6 @@ MODES = ("quick", "cached", "compile", "off")
 CFLAGS = ("-O1", "-ffp-contract=off", "-fPIC", "-shared")
 CFLAGS_QUICK = ("-O0", "-ffp-contract=off", "-fPIC", "-shared")
 COMPILED = ("jac", "hess")
-# from this many instructions (jac + hess: the 6-joint 3T3R chains, 24-49 k) `quick` compiles
-# at -O0 (1-3 s of gcc, -O1 takes 5-18 s); below (2T1R and 3T1R chains, 1.6-6.2 k) at -O1 (0.3-0.8
-# s of gcc, about twice as fast as -O0 there; docs/performance.md "Loop 2 of the small chains")
-QUICK_MIN_INSTRUCTIONS = 10_000
 
 
 def mode() -> str:
@@ -107,39 +101,18 @@ def kernels(prefix: str, local: dict[str, ca.Function], how: str | None = None,
     how = how or mode()
     if how == "off" or _compiler() is None:
         return local
+    cache = cache or CodeCache()
     build_flags = {"compile": CFLAGS, "cached": None}.get(how, CFLAGS_QUICK)
-    if build_flags is CFLAGS_QUICK and sum(local[name].n_instructions() for name in COMPILED) \
-            < QUICK_MIN_INSTRUCTIONS:
-        build_flags = CFLAGS  # a small chain: -O1 costs less than -O0 of a 6-joint one
-    return _replaced(prefix, local, COMPILED, build_flags, cache or CodeCache())
-
-
-def batch_kernels(prefix: str, functions: dict[str, ca.Function], how: str | None = None,
-                  cache: CodeCache | None = None) -> dict[str, ca.Function]:
-    """`functions` (the batched kinematics of a chain, `ik.BatchKinematics`: a few hundred
-    instructions, 0.1 s of gcc each) compiled at -O1 where the mode allows: built by `quick`
-    and `compile`, loaded by `cached`, never used by `off`; the same values bit for bit."""
-    how = how or mode()
-    if how == "off" or _compiler() is None:
-        return functions
-    build_flags = None if how == "cached" else CFLAGS
-    return _replaced(prefix, functions, tuple(functions), build_flags, cache or CodeCache())
-
-
-def _replaced(prefix: str, functions: dict[str, ca.Function], names, build_flags,
-              cache: CodeCache) -> dict[str, ca.Function]:
-    """`functions` with those of `names` compiled: an entry in the cache (-O1 before -O0),
-    else built with `build_flags` (None: not built)."""
-    out = dict(functions)
-    for name in names:
-        f = functions[name]
+    out = dict(local)
+    for name in COMPILED:
+        f = local[name]
         serialized = f.serialize()  # once: megabytes for a 6-joint chain
         entries = {flags: _entry(prefix, f, flags, serialized) for flags in (CFLAGS, CFLAGS_QUICK)}
         present = [flags for flags, e in entries.items() if cache.check(*e) != "absent"]
         flags = present[0] if present else build_flags
         if flags is None:
             continue
-        entry, key = entries.get(flags) or _entry(prefix, f, flags, serialized)
+        entry, key = entries[flags]
         t0 = time.perf_counter()
         try:
             so = cache.get(entry, key, lambda path, f=f, flags=flags: _build(f, path, flags))

@@ -1,6 +1,5 @@
-"""Fill the compiled-code cache with loop 2's keypoint functions (and the batched kinematics of
-its starts and inverse kinematics) of every structure of a task ahead of a run (`synth
-prepare TASK`). The functions depend on the chain only (structure, base
+"""Fill the compiled-code cache with loop 2's keypoint functions of every structure of a task
+ahead of a run (`synth prepare TASK`). The functions depend on the chain only (structure, base
 placement pattern, tool offset), so this serves every task with the same chains."""
 
 from __future__ import annotations
@@ -13,8 +12,7 @@ from multiprocessing import get_context
 from ..structures import Structure
 from ..task.schema import Task
 from ..task.trajectory import build_trajectory
-from .ik import BatchKinematics
-from .kernels import _children_cpu, compile_kernels
+from .kernels import compile_kernels
 from .nlp import Loop2Problem
 
 
@@ -29,9 +27,6 @@ def prepare_one(structure: Structure, task: Task) -> Prepared:
     t0 = time.perf_counter()
     problem = Loop2Problem(structure, task, build_trajectory(task))
     spent = compile_kernels(problem.chain_key, problem._local)
-    t0_cc = _children_cpu()
-    BatchKinematics(problem, how="compile")  # the batched kinematics of starts and IK
-    spent += _children_cpu() - t0_cc
     return Prepared(structure.name, spent, time.perf_counter() - t0)
 
 

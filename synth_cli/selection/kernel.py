@@ -24,17 +24,10 @@ once per machine into the compiled-code cache (`symbolic.codecache`); without a 
 from __future__ import annotations
 
 import ctypes
-import logging
-import shutil
-import subprocess
-import tempfile
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
-log = logging.getLogger(__name__)
-FLAGS = ("-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-fPIC", "-shared")
 
 SOURCE = r"""
 #include <math.h>
@@ -182,36 +175,14 @@ _P = ctypes.c_void_p
 _LL = ctypes.c_longlong
 
 
-def _build(cc: str, so: Path) -> None:
-    from ..errors import SolveError
-
-    with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
-        (Path(tmp) / "loop3.c").write_text(SOURCE)
-        proc = subprocess.run([cc, *FLAGS, "loop3.c", "-o", "out.so", "-lm"], cwd=tmp,
-                              capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise SolveError(f"compiling the loop-3 kernel failed: {proc.stderr.strip()[:500]}")
-        shutil.copyfile(Path(tmp) / "out.so", so)
-
-
 @lru_cache(maxsize=1)
 def kernel():
-    """The library (its `loop3_torque` and `loop3_stress` typed) or None (no compiler,
-    SYNTH_NO_CODEGEN, build failed: logged once)."""
-    from ..errors import SolveError
-    from ..symbolic.codecache import CodeCache
-    from ..symbolic.compiled import _compiler, cache_dir, library_key
+    """The library (its `loop3_torque`, `loop3_stress` and `loop3_quadratic` typed) or None
+    (no compiler, SYNTH_NO_CODEGEN, build failed: logged once; `symbolic.clibrary`)."""
+    from ..symbolic.clibrary import c_library
 
-    cc = _compiler()
-    if cc is None:
-        return None
-    key = library_key(SOURCE, " ".join(FLAGS))
-    try:
-        so = CodeCache(cache_dir()).get("loop3", key, lambda path: _build(cc, path))
-        lib = ctypes.CDLL(str(so))
-    except (OSError, SolveError) as exc:  # CacheError is an OSError
-        log.warning("loop-3 kernel not available (%s); using numpy",
-                    str(exc).splitlines()[0][:300] if str(exc) else type(exc).__name__)
+    lib = c_library("loop3", SOURCE, "loop-3 kernel")
+    if lib is None:
         return None
     lib.loop3_torque.restype, lib.loop3_torque.argtypes = None, [_LL] * 2 + [_P] * 11
     lib.loop3_stress.restype, lib.loop3_stress.argtypes = None, [_LL] * 3 + [_P] * 7

@@ -18,17 +18,10 @@ checks it against the numpy path). Built once per machine into the compiled-code
 from __future__ import annotations
 
 import ctypes
-import logging
-import shutil
-import subprocess
-import tempfile
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
-log = logging.getLogger(__name__)
-FLAGS = ("-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-fPIC", "-shared")
 
 _TEMPLATE = r"""
 /* k samples, n joints, p designs; x: rows of p values, flat (k, n): the row of sample t,
@@ -107,37 +100,14 @@ SOURCE = "#include <math.h>\n" + _CURVE + "".join(
 _ARGS = [ctypes.c_longlong] * 3 + [ctypes.c_void_p] * 10
 
 
-def _build(cc: str, so: Path) -> None:
-    from ..errors import SolveError
-
-    with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
-        (Path(tmp) / "tool_worst.c").write_text(SOURCE)
-        proc = subprocess.run([cc, *FLAGS, "tool_worst.c", "-o", "out.so", "-lm"], cwd=tmp,
-                              capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise SolveError(f"compiling the tool-deflection kernel failed: "
-                             f"{proc.stderr.strip()[:500]}")
-        shutil.copyfile(Path(tmp) / "out.so", so)
-
-
 @lru_cache(maxsize=1)
 def kernel():
     """{numpy dtype: ctypes function} or None (no compiler, SYNTH_NO_CODEGEN, build failed:
-    logged once)."""
-    from ..errors import SolveError
-    from ..symbolic.codecache import CodeCache
-    from ..symbolic.compiled import _compiler, cache_dir, library_key
+    logged once; `symbolic.clibrary`)."""
+    from ..symbolic.clibrary import c_library
 
-    cc = _compiler()
-    if cc is None:
-        return None
-    key = library_key(SOURCE, " ".join(FLAGS))
-    try:
-        so = CodeCache(cache_dir()).get("tool_worst", key, lambda path: _build(cc, path))
-        lib = ctypes.CDLL(str(so))
-    except (OSError, SolveError) as exc:  # CacheError is an OSError
-        log.warning("tool-deflection kernel not available (%s); using numpy",
-                    str(exc).splitlines()[0][:300] if str(exc) else type(exc).__name__)
+    lib = c_library("tool_worst", SOURCE, "tool-deflection kernel")
+    if lib is None:
         return None
     out = {}
     for dt, name in ((np.dtype(np.float64), "tool_worst_f64"),

@@ -173,8 +173,11 @@ def test_sigint_stops_cleanly_and_says_how_to_resume(reference, tmp_path):
     hold.touch()
     cmd = [*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES, "--workers", "1",
            "--no-progress", "--cache", str(tmp_path / "cache")]
+    # SIGINT as at a terminal: a test run started as a shell's background job (`cmd &`, nohup)
+    # inherits SIGINT ignored, and a Python started so never raises KeyboardInterrupt
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "SYNTH_TEST_HOLD": str(hold)})
+                            env={**os.environ, "SYNTH_TEST_HOLD": str(hold)},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     # held: the first structure's shard and the results file are written (under load the
     # first structure can take minutes; the hold lasts up to 10)
     assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) and out.exists()
@@ -348,8 +351,11 @@ def test_sigterm_with_a_dask_scheduler_cancels_and_resumes(reference, tmp_path, 
     hold.touch()
     cmd = [*SYNTH, "run", str(TASK), "-o", str(out), "--structures", NAMES, "--scheduler",
            dask_cluster, "--no-progress", "--cache", str(tmp_path / "cache")]
+    # SIGINT as at a terminal: a test run started as a shell's background job (`cmd &`, nohup)
+    # inherits SIGINT ignored, and a Python started so never raises KeyboardInterrupt
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "SYNTH_TEST_HOLD": str(hold)})
+                            env={**os.environ, "SYNTH_TEST_HOLD": str(hold)},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     parts = tmp_path / "dt.h5.parts"
     assert _wait_for(lambda: parts.is_dir() and any(parts.glob("*.h5")) and out.exists()
                      or proc.poll() is not None)

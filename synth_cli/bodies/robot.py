@@ -185,13 +185,9 @@ class RobotBodies:
         values = []
         for body, other in labels:
             i, k = index[body], index.get(other)
-            if k is None and other.startswith("obstacle ") and below is not None:
-                name = other.removeprefix("obstacle ")
-                ob = next(ob for ob in env.obstacles if ob.name == name)
-                d = _obstacle(ob, a[:, i], b[:, i], below + r[i])
-            else:
-                d = self.axis_distance(other, a[:, i], b[:, i], env, *(
-                    (a[:, k], b[:, k]) if k is not None else ()))
+            d = self.axis_distance(other, a[:, i], b[:, i], env, *(
+                (a[:, k], b[:, k]) if k is not None else ()),
+                exact_below=None if below is None else below + r[i])
             values.append(d - r[i] - (r[k] if k is not None else 0.0))
         s = a.shape[0]
         return Clearances(tuple(labels), np.array(values).T.reshape(s, len(values)))
@@ -211,10 +207,12 @@ class RobotBodies:
         return labels
 
     @staticmethod
-    def axis_distance(other: str, a, b, env: Environment | None, a2=None, b2=None):
+    def axis_distance(other: str, a, b, env: Environment | None, a2=None, b2=None, *,
+                      exact_below: float | None = None):
         """Distance of the axis segment a-b (..., 3) of a body to `other` (a `pair_labels`
         entry; a body: its axis segment a2-b2), radii not subtracted; for the installation
-        space the distance to its boundary inside it."""
+        space the distance to its boundary inside it. `exact_below`: for an obstacle, see
+        `_obstacle`."""
         if a2 is not None:
             return distance.segment_segment(a, b, a2, b2)
         if other == "floor":
@@ -222,7 +220,7 @@ class RobotBodies:
         if other == "installation space":
             return np.minimum(env.space.clearance(a), env.space.clearance(b))
         name = other.removeprefix("obstacle ")
-        return _obstacle(next(ob for ob in env.obstacles if ob.name == name), a, b)
+        return _obstacle(next(ob for ob in env.obstacles if ob.name == name), a, b, exact_below)
 
 
 def _obstacle(ob, a, b, exact_below: float | None = None) -> np.ndarray:

@@ -43,33 +43,50 @@ from synth_cli.kinematics import multistart, synthesize  # noqa: E402
 from synth_cli.task import build_trajectory, load_task  # noqa: E402
 
 DISTINCT = 1e-4
+IPD = "Infeasible_Problem_Detected"
 
 
-def record_runs(task_path: Path, limit: int | None) -> list[dict]:
+def record_runs(task_path: Path, limit: int | None, fallback: int | None = 2) -> list[dict]:
     task = load_task(task_path)
-    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver, fallback_starts=2))
+    # every start is run: the task's own early stops are off while recording
+    solver = dataclasses.replace(task.solver, stop_after_failures=0, stop_after_infeasible=0)
+    if fallback is not None:
+        solver = dataclasses.replace(solver, fallback_starts=fallback)
+    task = dataclasses.replace(task, solver=solver)
     traj = build_trajectory(task)
     cpu: list[float] = []
+    steps: list[int] = []
     real = multistart.solve_start
 
     def timed_start(*args, **kw):  # one start's IPOPT steps (kinematics/activeset.py)
         t0 = time.process_time()
         out = real(*args, **kw)
         cpu.append(time.process_time() - t0)
+        steps.append(out.steps)
         return out
     multistart.solve_start = timed_start
     rows = []
     for i, structure in enumerate(structures_for(task.dof, limit)):
         cpu.clear()
+        steps.clear()
         t0 = time.process_time()
         res = synthesize(structure, task, np.random.default_rng([task.seed, i]), trajectory=traj)
         total = time.process_time() - t0
         cands = [c.objectives.total for c in res.candidates]
+        # an infeasible structure whose starts carried clearance rows ran again without them
+        # (multistart.CARRY_ROWS): its records are the second run's, the CPU of both counts
+        # (the first run's starts are charged to the first record)
+        extra = len(cpu) - len(res.starts)
+        cpu_s = list(cpu[extra:])
+        if extra and cpu_s:
+            cpu_s[0] += sum(cpu[:extra])
         starts = [{"status": s.status.value, "converged": s.status.converged,
                    "objective": s.objective, "screened": s.screened, "iterations": s.iterations,
-                   "cpu_s": c} for s, c in zip(res.starts, list(cpu))]
+                   "steps": k, "cpu_s": c}
+                  for s, c, k in zip(res.starts, cpu_s, steps[extra:])]
         rows.append({"structure": structure.name, "feasible": res.feasible,
-                     "candidates": cands, "starts": starts, "cpu_s": total})
+                     "reason": res.reason, "candidates": cands, "starts": starts,
+                     "cpu_s": total, "rerun": extra > 0})
         print(f"  {structure.name:<14} {total:6.2f} s cpu  feasible={res.feasible} "
               f"{''.join('+' if s['converged'] else '-' for s in starts)}"
               + ("" if not starts or starts[0]["screened"] else " (fallback)"), flush=True)
@@ -98,6 +115,11 @@ def replay(row: dict, policy: str) -> tuple[bool, float | None, float]:
         if len(head) == f and not any(s["converged"] for s in head) \
                 and len({s["status"] for s in head}) == 1:
             stop = f
+    elif policy.startswith("infeasible-"):  # the first F all Infeasible_Problem_Detected
+        f = int(policy.rsplit("-", 1)[1])
+        head = starts[:f]
+        if len(head) == f and all(s["status"] == IPD for s in head):
+            stop = f
     elif policy.startswith("distinct-"):
         k, seen = int(policy.rsplit("-", 1)[1]), []
         for j, s in enumerate(starts):
@@ -113,6 +135,7 @@ def replay(row: dict, policy: str) -> tuple[bool, float | None, float]:
 
 
 POLICIES = ["all", "no-fallback", "same-failure-2", "same-failure-3", "same-failure-4",
+            "infeasible-1", "infeasible-2", "infeasible-3", "infeasible-4",
             "distinct-2", "distinct-3", "distinct-4"]
 
 
@@ -120,19 +143,24 @@ def summarize(rows: list[dict]) -> dict:
     out = {}
     base = {r["structure"]: replay(r, "all") for r in rows}
     for policy in POLICIES:
-        agree = worse = 0
+        agree = worse = stopped = 0
         worst = 0.0
         spent = 0.0
+        changed = []
         for r in rows:
             feas, best, cpu = replay(r, policy)
             spent += cpu
-            b_feas, b_best, _ = base[r["structure"]]
+            b_feas, b_best, b_cpu = base[r["structure"]]
             agree += feas == b_feas
+            stopped += cpu < b_cpu
+            if feas != b_feas:
+                changed.append(r["structure"])
             if feas and b_feas and best > b_best * (1 + 1e-9):
                 worse += 1
                 worst = max(worst, (best - b_best) / abs(b_best))
         out[policy] = {"status_agree": agree, "structures": len(rows),
-                       "best_worse": worse, "worst_rel": worst, "ipopt_cpu_s": spent}
+                       "best_worse": worse, "worst_rel": worst, "ipopt_cpu_s": spent,
+                       "stopped": stopped, "changed": changed}
     return out
 
 
@@ -141,16 +169,23 @@ def main():
     parser.add_argument("--task", action="append", required=True)
     parser.add_argument("--limit", type=int, default=None)
     parser.add_argument("--json", type=Path)
+    parser.add_argument("--fallback-starts", type=int, default=2,
+                        help="fallback starts while recording (-1: the task's own)")
+    parser.add_argument("--replay", type=Path, help="replay the runs of an earlier --json")
     args = parser.parse_args()
     out = []
+    earlier = {t["task"]: t["rows"] for t in json.loads(args.replay.read_text())} \
+        if args.replay else {}
     for task in args.task:
         print(f"== {task}", flush=True)
-        rows = record_runs(Path(task), args.limit)
+        rows = earlier.get(task) or record_runs(
+            Path(task), args.limit, None if args.fallback_starts < 0 else args.fallback_starts)
         summary = summarize(rows)
         for policy, s in summary.items():
             print(f"  {policy:<15} status {s['status_agree']}/{s['structures']}, best worse "
                   f"{s['best_worse']} (max {s['worst_rel']:.2e}), IPOPT CPU "
-                  f"{s['ipopt_cpu_s']:.1f} s", flush=True)
+                  f"{s['ipopt_cpu_s']:.1f} s, stopped {s['stopped']}"
+                  + (f", changed {' '.join(s['changed'])}" if s["changed"] else ""), flush=True)
         out.append({"task": task, "summary": summary, "rows": rows})
     if args.json:
         args.json.write_text(json.dumps(out, indent=1))

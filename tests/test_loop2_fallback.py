@@ -71,3 +71,55 @@ def test_stop_after_failures_ends_the_multistart_early():
     ok = synthesize(examples.planar_rrr(), normal, np.random.default_rng(1),
                     trajectory=build_trajectory(normal))
     assert ok.feasible and len(ok.starts) == normal.solver.starts   # converged: no stop
+
+
+_STARTS = {}
+
+
+def _stubbed_statuses(monkeypatch, statuses, infeasible):
+    """synthesize on the tiny planar task with IPOPT replaced by a stub whose starts end with
+    `statuses` in turn (the screened starts drawn once); returns the statuses of the starts
+    that ran."""
+    from synth_cli.kinematics import activeset, multistart
+
+    calls = []
+
+    def stub(problem, kin, x0, lbx, ubx, p, **kw):
+        calls.append(statuses[len(calls)])
+        return activeset.Run(calls[-1], 10, 0.0, 1.0, np.asarray(x0), 1, 0)
+
+    def starts(problem, kin, rng, n, fallback):
+        if n not in _STARTS:
+            _STARTS[n] = real_starts(problem, kin, rng, n, fallback)
+        return _STARTS[n]
+    real_starts = multistart.generate_starts
+    monkeypatch.setattr(multistart, "solve_start", stub)
+    monkeypatch.setattr(multistart, "generate_starts", starts)
+    task = load_task(Path(__file__).parent / "resources" / "tiny_2t1r.yaml")
+    task = dataclasses.replace(task, solver=dataclasses.replace(
+        task.solver, starts=len(statuses), stop_after_infeasible=infeasible))
+    res = synthesize(examples.planar_rrr(), task, np.random.default_rng(1),
+                     trajectory=build_trajectory(task))
+    assert [s.status.value for s in res.starts] == calls
+    assert len(_STARTS[len(statuses)][0]) == len(statuses)  # every start was screened
+    return calls
+
+
+IPD, CAP, OK = ("Infeasible_Problem_Detected", "Maximum_Iterations_Exceeded",
+                "Solve_Succeeded")
+
+
+def test_stop_after_infeasible_stops_when_the_first_starts_are_all_infeasible(monkeypatch):
+    assert _stubbed_statuses(monkeypatch, [IPD] * 6, 2) == [IPD] * 2
+    assert _stubbed_statuses(monkeypatch, [IPD] * 6, 3) == [IPD] * 3
+    assert _stubbed_statuses(monkeypatch, [IPD] * 6, 0) == [IPD] * 6  # 0: never
+
+
+def test_stop_after_infeasible_ignores_the_iteration_cap_and_converged_starts(monkeypatch):
+    # with bodies a start at the cap is no sign of infeasibility (docs/performance.md)
+    for head in ([CAP, IPD], [IPD, CAP], [CAP, CAP], [OK, IPD], [IPD, OK]):
+        statuses = head + [IPD] * 4
+        assert _stubbed_statuses(monkeypatch, statuses, 2) == statuses
+    # only the first F count: a later pair of infeasible starts does not stop
+    statuses = [IPD, CAP, IPD, IPD, IPD, IPD]
+    assert _stubbed_statuses(monkeypatch, statuses, 2) == statuses

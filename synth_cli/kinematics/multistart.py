@@ -66,7 +66,8 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         return KinematicResult(structure.name, status, reason, tuple(candidates),
                                tuple(records), build_s, time.perf_counter() - t0)
 
-    def solve(starts, warm=False, stop=0) -> list[tuple[StartRecord, np.ndarray]]:
+    def solve(starts, warm=False, stop=0, infeasible=0
+              ) -> list[tuple[StartRecord, np.ndarray]]:
         nonlocal build_s
         if starts:
             build_s += build_nlp(problem)  # not before: a structure without starts skips it
@@ -75,6 +76,9 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
             if stop and len(runs) == stop and not any(r.status.converged for r, _ in runs) \
                     and len({r.status for r, _ in runs}) == 1:
                 break  # the first `stop` starts all failed alike
+            if infeasible and len(runs) == infeasible and all(
+                    r.status is SolverStatus.INFEASIBLE for r, _ in runs):
+                break  # the first `infeasible` starts all ended infeasible
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
             run = solve_start(problem, kin, x0, lbx, ubx, problem.parameters(links, st.sign),
                               warm=warm, known=known if carry else None)
@@ -96,7 +100,8 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         if not starts and not runs:
             return result(ResultStatus.INFEASIBLE, f"no start among {drawn} random designs "
                           f"reaches every keypoint inside the limits")
-        runs += solve(starts, stop=task.solver.stop_after_failures)
+        runs += solve(starts, stop=task.solver.stop_after_failures,
+                      infeasible=task.solver.stop_after_infeasible)
     records = [r for r, _ in runs]
     terms = problem.nlp_free[1]  # the same terms as the full NLP's
     converged = sorted((run for run in runs if run[0].status.converged),

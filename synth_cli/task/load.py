@@ -163,7 +163,8 @@ def parse_task(raw, path: Path) -> Task:
         "keypoints": lambda v, k: r.integer(v, k, 2), "max_iter": lambda v, k: r.integer(v, k, 1),
         "tol": pos, "constr_viol_tol": pos, "hessian": lambda v, k: r.enum(v, k, Hessian),
         "fallback_starts": lambda v, k: r.integer(v, k, 0),
-        "stop_after_failures": lambda v, k: r.integer(v, k, 0)})
+        "stop_after_failures": lambda v, k: r.integer(v, k, 0),
+        "stop_after_infeasible": lambda v, k: r.integer(v, k, 0)})
     kw["catalogs"] = r.section(raw, "catalogs", Catalogs, {
         k: (lambda v, key: r.existing_file(v, key, folder))
         for k in ("motors", "gears", "linear_drives", "tubes")})

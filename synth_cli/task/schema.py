@@ -124,6 +124,10 @@ class SolverSettings:
     # stop the multistart when the first F starts all failed with the same IPOPT status
     # (0: never; measured on 78 structures of the three examples, F = 2-4 changed no status)
     stop_after_failures: int = 0
+    # stop the multistart when the first F starts all ended with IPOPT's
+    # Infeasible_Problem_Detected (not the iteration cap: with bodies a start at the cap may
+    # converge with more iterations); 0: never
+    stop_after_infeasible: int = 0
 
 
 @dataclass(frozen=True)

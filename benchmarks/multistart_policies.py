@@ -46,7 +46,15 @@ DISTINCT = 1e-4
 IPD = "Infeasible_Problem_Detected"
 
 
-def record_runs(task_path: Path, limit: int | None, fallback: int | None = 2) -> list[dict]:
+def _pipeline_rng(task, structure) -> np.random.Generator:
+    """Loop 2's generator of the structure in `synth run` (pipeline/job.py)."""
+    from synth_cli.pipeline.job import structure_seed
+
+    return np.random.default_rng(structure_seed(task.seed, structure.name).spawn(2)[0])
+
+
+def record_runs(task_path: Path, limit: int | None, fallback: int | None = 2,
+                pipeline_seeds: bool = False) -> list[dict]:
     task = load_task(task_path)
     # every start is run: the task's own early stops are off while recording
     solver = dataclasses.replace(task.solver, stop_after_failures=0, stop_after_infeasible=0)
@@ -70,7 +78,9 @@ def record_runs(task_path: Path, limit: int | None, fallback: int | None = 2) ->
         cpu.clear()
         steps.clear()
         t0 = time.process_time()
-        res = synthesize(structure, task, np.random.default_rng([task.seed, i]), trajectory=traj)
+        rng = _pipeline_rng(task, structure) if pipeline_seeds else \
+            np.random.default_rng([task.seed, i])
+        res = synthesize(structure, task, rng, trajectory=traj)
         total = time.process_time() - t0
         cands = [c.objectives.total for c in res.candidates]
         # an infeasible structure whose starts carried clearance rows ran again without them
@@ -120,6 +130,15 @@ def replay(row: dict, policy: str) -> tuple[bool, float | None, float]:
         head = starts[:f]
         if len(head) == f and all(s["status"] == IPD for s in head):
             stop = f
+    elif policy.startswith("ipd-before-ok-"):  # F infeasible starts before any converged one
+        f, seen = int(policy.rsplit("-", 1)[1]), 0
+        for j, s in enumerate(starts):
+            if s["converged"]:
+                break
+            seen += s["status"] == IPD
+            if seen == f:
+                stop = j + 1
+                break
     elif policy.startswith("distinct-"):
         k, seen = int(policy.rsplit("-", 1)[1]), []
         for j, s in enumerate(starts):
@@ -136,6 +155,7 @@ def replay(row: dict, policy: str) -> tuple[bool, float | None, float]:
 
 POLICIES = ["all", "no-fallback", "same-failure-2", "same-failure-3", "same-failure-4",
             "infeasible-1", "infeasible-2", "infeasible-3", "infeasible-4",
+            "ipd-before-ok-2", "ipd-before-ok-3",
             "distinct-2", "distinct-3", "distinct-4"]
 
 
@@ -172,6 +192,8 @@ def main():
     parser.add_argument("--fallback-starts", type=int, default=2,
                         help="fallback starts while recording (-1: the task's own)")
     parser.add_argument("--replay", type=Path, help="replay the runs of an earlier --json")
+    parser.add_argument("--pipeline-seeds", action="store_true",
+                        help="each structure's loop-2 generator of `synth run` (its round 1)")
     args = parser.parse_args()
     out = []
     earlier = {t["task"]: t["rows"] for t in json.loads(args.replay.read_text())} \
@@ -179,7 +201,8 @@ def main():
     for task in args.task:
         print(f"== {task}", flush=True)
         rows = earlier.get(task) or record_runs(
-            Path(task), args.limit, None if args.fallback_starts < 0 else args.fallback_starts)
+            Path(task), args.limit, None if args.fallback_starts < 0 else args.fallback_starts,
+            args.pipeline_seeds)
         summary = summarize(rows)
         for policy, s in summary.items():
             print(f"  {policy:<15} status {s['status_agree']}/{s['structures']}, best worse "

@@ -109,17 +109,18 @@ IPD, CAP, OK = ("Infeasible_Problem_Detected", "Maximum_Iterations_Exceeded",
                 "Solve_Succeeded")
 
 
-def test_stop_after_infeasible_stops_when_the_first_starts_are_all_infeasible(monkeypatch):
+def test_stop_after_infeasible_stops_when_starts_are_infeasible_before_any_converged(
+        monkeypatch):
     assert _stubbed_statuses(monkeypatch, [IPD] * 6, 2) == [IPD] * 2
     assert _stubbed_statuses(monkeypatch, [IPD] * 6, 3) == [IPD] * 3
     assert _stubbed_statuses(monkeypatch, [IPD] * 6, 0) == [IPD] * 6  # 0: never
+    # starts at the iteration cap in between do not count, nor stop it
+    statuses = [CAP, IPD, CAP, IPD, IPD, IPD]
+    assert _stubbed_statuses(monkeypatch, statuses, 2) == statuses[:4]
 
 
 def test_stop_after_infeasible_ignores_the_iteration_cap_and_converged_starts(monkeypatch):
     # with bodies a start at the cap is no sign of infeasibility (docs/performance.md)
-    for head in ([CAP, IPD], [IPD, CAP], [CAP, CAP], [OK, IPD], [IPD, OK]):
-        statuses = head + [IPD] * 4
+    for statuses in ([CAP] * 6, [IPD] + [CAP] * 5, [OK, IPD, IPD, IPD, IPD, IPD],
+                     [IPD, OK, IPD, IPD, IPD, IPD], [CAP, OK, IPD, IPD, CAP, IPD]):
         assert _stubbed_statuses(monkeypatch, statuses, 2) == statuses
-    # only the first F count: a later pair of infeasible starts does not stop
-    statuses = [IPD, CAP, IPD, IPD, IPD, IPD]
-    assert _stubbed_statuses(monkeypatch, statuses, 2) == statuses

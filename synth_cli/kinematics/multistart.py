@@ -76,9 +76,9 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
             if stop and len(runs) == stop and not any(r.status.converged for r, _ in runs) \
                     and len({r.status for r, _ in runs}) == 1:
                 break  # the first `stop` starts all failed alike
-            if infeasible and len(runs) == infeasible and all(
-                    r.status is SolverStatus.INFEASIBLE for r, _ in runs):
-                break  # the first `infeasible` starts all ended infeasible
+            if infeasible and sum(r.status is SolverStatus.INFEASIBLE for r, _ in runs) \
+                    == infeasible and not any(r.status.converged for r, _ in runs):
+                break  # `infeasible` starts ended infeasible before any converged
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
             run = solve_start(problem, kin, x0, lbx, ubx, problem.parameters(links, st.sign),
                               warm=warm, known=known if carry else None)

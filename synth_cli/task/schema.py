@@ -124,10 +124,12 @@ class SolverSettings:
     # stop the multistart when the first F starts all failed with the same IPOPT status
     # (0: never; measured on 78 structures of the three examples, F = 2-4 changed no status)
     stop_after_failures: int = 0
-    # stop the multistart when the first F starts all ended with IPOPT's
-    # Infeasible_Problem_Detected (not the iteration cap: with bodies a start at the cap may
-    # converge with more iterations); 0: never
-    stop_after_infeasible: int = 0
+    # stop the multistart once F starts ended with IPOPT's Infeasible_Problem_Detected
+    # before any start converged (starts at the iteration cap do not count: with bodies they
+    # may converge with more iterations); 0: never. Replayed on 124 structures of the four
+    # examples (benchmarks/multistart_policies.py, docs/performance.md): F = 2 kept every
+    # status and optimum, -20 % of the 3T3R sample's IPOPT CPU
+    stop_after_infeasible: int = 2
 
 
 @dataclass(frozen=True)

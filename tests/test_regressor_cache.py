@@ -87,8 +87,43 @@ def test_cache_hit_returns_identical_arrays(tmp_path):
         assert np.array_equal(a, b)
     assert again.base.independent == first.base.independent
     assert again.base.names == first.base.names
+    assert again.phi_wrench.tobytes() == first.phi_wrench.tobytes()    # -0.0 included
     with h5py.File(RegressorCache(tmp_path).path(first.key)) as f:
-        assert f["phi_wrench"].chunks is not None and f["phi_wrench"].compression == "lzf"
+        assert "phi_wrench" not in f                                   # stored sparse
+        columns = f["phi_wrench_columns"][()]
+        assert 0 < columns.size < first.phi_wrench[0].size
+        dropped = np.setdiff1d(np.arange(first.phi_wrench[0].size), columns)
+        flat = first.phi_wrench.reshape(first.phi_wrench.shape[0], -1)
+        assert (flat[:, dropped].view(np.uint64) == 0).all()             # only +0.0 dropped
+
+
+def test_sparse_wrench_storage_keeps_every_bit():
+    from synth_cli.regressors.cache import dense, sparse_columns
+
+    rng = np.random.default_rng(3)
+    phi = rng.normal(size=(50, 6, 10))
+    phi[:, 1, :] = 0.0                      # a structural zero row
+    phi[:, 2, 3] = -0.0                     # -0.0 at every sample is not dropped
+    phi[::2, 4, 5] = 0.0                    # zero at some samples only
+    phi[7, 0, 0] = np.nan
+    parts = sparse_columns(phi)
+    assert parts["phi_wrench_columns"].size == 60 - 10
+    back = dense(parts["phi_wrench_shape"], parts["phi_wrench_columns"],
+                 parts["phi_wrench_values"])
+    assert back.shape == phi.shape and back.dtype == phi.dtype
+    assert back.tobytes() == phi.tobytes()
+    zero = sparse_columns(np.zeros((4, 6, 10)))
+    assert zero["phi_wrench_columns"].size == 0
+    assert dense(zero["phi_wrench_shape"], zero["phi_wrench_columns"],
+                 zero["phi_wrench_values"]).tobytes() == np.zeros((4, 6, 10)).tobytes()
+
+
+def test_stack_without_wrenches_is_cached(tmp_path):
+    chain, rho, t, q, qd, qdd = _case()
+    first = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path, wrenches=False)
+    again = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path, wrenches=False)
+    assert again.from_cache and again.phi_wrench is None and first.phi_wrench is None
+    assert np.array_equal(again.phi_beta, first.phi_beta)
 
 
 def _digest_in_worker(cache_dir: str) -> tuple[str, bool]:
@@ -119,6 +154,16 @@ def _change_value(path: Path):
         f["phi_beta"][3, 0, 0] += 1.0
 
 
+def _change_wrench_value(path: Path):
+    with h5py.File(path, "r+") as f:
+        f["phi_wrench_values"][5, 2] += 1e-9
+
+
+def _change_wrench_columns(path: Path):
+    with h5py.File(path, "r+") as f:
+        f["phi_wrench_columns"][0] += 1
+
+
 def _change_key(path: Path):
     with h5py.File(path, "r+") as f:
         f.attrs["key"] = "0" * 64
@@ -128,7 +173,8 @@ def _truncate(path: Path):
     path.write_bytes(path.read_bytes()[:1000])
 
 
-@pytest.mark.parametrize("damage", [_corrupt_bytes, _change_value, _change_key, _truncate])
+@pytest.mark.parametrize("damage", [_corrupt_bytes, _change_value, _change_wrench_value,
+                                    _change_wrench_columns, _change_key, _truncate])
 def test_corrupted_entry_is_rebuilt_with_a_warning(tmp_path, damage):
     chain, rho, t, q, qd, qdd = _case()
     fresh = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=tmp_path)

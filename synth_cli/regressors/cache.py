@@ -3,10 +3,14 @@
 An entry is `<dir>/<key[:2]>/<key>.h5`, written to a temporary file in the same folder and moved
 into place with `os.replace`, so a reader sees either nothing or a complete file, whatever
 concurrent writers do and even when a writer is killed mid-write (its temporary file is left
-behind and removed later). Datasets are chunked and compressed (LZF with shuffle: about 3x
-smaller, fast to read). Every entry stores its key and
-a SHA-256 checksum of its arrays; an entry that fails either check, or cannot be read at all, is
-rebuilt with a warning and never used.
+behind and removed later). The joint-wrench stack is stored sparse: only the entries of its
+(6n, 10n) plane that are not +0.0 at some sample (`phi_wrench_columns`, flat indices; about 20 %
+of them) with their values at every sample (`phi_wrench_values`, uncompressed); reading it back
+gives the same bits (-0.0 and every other value are kept, the dropped entries are +0.0 at every
+sample). The LZF-compressed dense stack this replaced took 25-40 ms to decompress per planar
+entry, the sparse one 1-2 ms, and it is smaller. The trajectory samples are chunked and
+LZF-compressed. Every entry stores its key and a SHA-256 checksum of its stored arrays; an entry
+that fails either check, or cannot be read at all, is rebuilt with a warning and never used.
 
 Default folder: `$SYNTH_CACHE_DIR/regressors`, else `$XDG_CACHE_HOME/synth/regressors`, else
 `~/.cache/synth/regressors`. The folder is bounded (default 2 GiB, `$SYNTH_CACHE_MAX_BYTES`):
@@ -38,8 +42,8 @@ from .stack import FORMAT, RegressorStack, compute_stack, stack_key
 
 log = logging.getLogger(__name__)
 _ARRAYS = ("rho", "gravity", "q", "qd", "qdd", "t", "K", "independent", "zero_mask",
-           "phi_beta", "phi_wrench")
-_COMPRESSED = {"phi_beta", "phi_wrench", "q", "qd", "qdd"}
+           "phi_beta", "phi_wrench_shape", "phi_wrench_columns", "phi_wrench_values")
+_COMPRESSED = {"phi_beta", "q", "qd", "qdd"}
 STALE_TMP_S = 3600.0
 
 
@@ -71,11 +75,32 @@ def _checksum(key: str, arrays: dict[str, np.ndarray | None]) -> str:
     return h.hexdigest()
 
 
+def sparse_columns(phi: np.ndarray) -> dict[str, np.ndarray]:
+    """A stack (N, ...) as its shape, the flat indices of the entries that are not +0.0 at
+    some sample, and their values (N, k); `dense` gives the same bits back."""
+    phi = np.ascontiguousarray(phi, dtype=np.float64)
+    flat = phi.reshape(phi.shape[0], -1)
+    columns = np.flatnonzero((flat.view(np.uint64) != 0).any(axis=0)).astype(np.int64)
+    return {"phi_wrench_shape": np.asarray(phi.shape, dtype=np.int64),
+            "phi_wrench_columns": columns,
+            "phi_wrench_values": np.ascontiguousarray(flat[:, columns])}
+
+
+def dense(shape, columns, values) -> np.ndarray:
+    """The stack `sparse_columns` was given."""
+    shape = tuple(int(v) for v in shape)
+    out = np.zeros((shape[0], int(np.prod(shape[1:], dtype=np.int64))))
+    out[:, columns] = values
+    return out.reshape(shape)
+
+
 def _stack_arrays(s: RegressorStack) -> dict[str, np.ndarray | None]:
-    return {"rho": s.rho, "gravity": s.gravity, "q": s.q, "qd": s.qd, "qdd": s.qdd, "t": s.t,
-            "K": s.base.K, "independent": np.asarray(s.base.independent, dtype=np.int64),
-            "zero_mask": np.asarray(s.base.zero_mask, dtype=bool), "phi_beta": s.phi_beta,
-            "phi_wrench": s.phi_wrench}
+    out = {"rho": s.rho, "gravity": s.gravity, "q": s.q, "qd": s.qd, "qdd": s.qdd, "t": s.t,
+           "K": s.base.K, "independent": np.asarray(s.base.independent, dtype=np.int64),
+           "zero_mask": np.asarray(s.base.zero_mask, dtype=bool), "phi_beta": s.phi_beta}
+    if s.phi_wrench is not None:
+        out.update(sparse_columns(s.phi_wrench))
+    return out
 
 
 class RegressorCache:
@@ -98,7 +123,8 @@ class RegressorCache:
             with h5py.File(path, "r") as f:
                 if f.attrs.get("key") != key or f.attrs.get("format") != FORMAT:
                     raise CacheError(f"{path}: stored key does not match")
-                arrays = {name: (f[name][()] if name in f else None) for name in _ARRAYS}
+                present = set(f)
+                arrays = {name: (f[name][()] if name in present else None) for name in _ARRAYS}
                 names = tuple(str(x) for x in f.attrs["names"])
                 stored = f.attrs.get("checksum")
         except (OSError, KeyError, ValueError, CacheError) as exc:
@@ -113,9 +139,13 @@ class RegressorCache:
             pass
         base = BaseParameters(tuple(int(i) for i in arrays["independent"]), names,
                               tuple(arrays["rho"].tolist()), arrays["K"], arrays["zero_mask"])
+        phi_wrench = None
+        if arrays["phi_wrench_shape"] is not None:
+            phi_wrench = dense(arrays["phi_wrench_shape"], arrays["phi_wrench_columns"],
+                               arrays["phi_wrench_values"])
         return RegressorStack(chain, arrays["rho"], arrays["gravity"], arrays["t"], arrays["q"],
                               arrays["qd"], arrays["qdd"], base, arrays["phi_beta"],
-                              arrays["phi_wrench"], key, from_cache=True)
+                              phi_wrench, key, from_cache=True)
 
     def _bad(self, path: Path, why: str) -> None:
         msg = f"regressor cache entry {path} is {why}; rebuilding it"

@@ -7,8 +7,9 @@
     sizes (tube outer radii, drive housings: `bodies.selected_sizes`); solve loop 2 again
     warm-started from the best design so far (one start; the links are NLP parameters, the
     body sizes are constants of a second NLP built for them) and select its drive train;
-    repeat (at most MAX_ROUNDS rounds) until the selection no longer changes. The result is
-    the best design of all rounds, checked once more on every sample with its real sizes.
+    repeat (at most MAX_ROUNDS rounds) until the selection no longer changes or a round ends
+    worse than the best design so far (STOP_AFTER_WORSE_ROUND). The result is the best design
+    of all rounds, checked once more on every sample with its real sizes.
 
 Timings: "loop2" is loop 2 over all rounds, "loop2_warm" the part spent in rounds 2 and 3.
 
@@ -34,6 +35,11 @@ from ..results import Status, StructureResult
 log = logging.getLogger(__name__)
 
 MAX_ROUNDS = 3
+# a round after one that ended worse than the best design so far is skipped (that round
+# warm-started from the best design already and did not improve it; the next one would start
+# from it again). False: every round up to MAX_ROUNDS while the selection changes.
+# docs/performance.md "Issue 15: loop 2's multistart and rounds"
+STOP_AFTER_WORSE_ROUND = True
 
 
 def structure_seed(seed: int, name: str) -> np.random.SeedSequence:
@@ -254,9 +260,10 @@ def _run(spec) -> StructureResult:
             break
         new_selection = (round_best.design.best.motors, round_best.design.best.transmissions,
                          round_best.design.best.tubes)
-        if best is None or _score(round_best.design) <= _score(best.design):
+        worse = best is not None and _score(round_best.design) > _score(best.design)
+        if not worse:
             best = round_best  # a round may also end worse: the best design of all rounds wins
-        if new_selection == selection:
+        if new_selection == selection or (worse and STOP_AFTER_WORSE_ROUND):
             break
         selection = new_selection
         links = _nominal_links(round_best.design.best, round_best.problem.space, NominalLinks)

@@ -126,7 +126,7 @@ class SolverSettings:
     stop_after_failures: int = 0
     # stop the multistart once F starts ended with IPOPT's Infeasible_Problem_Detected
     # before any start converged (starts at the iteration cap do not count: with bodies they
-    # may converge with more iterations); 0: never. Replayed on 124 structures of the four
+    # may converge with more iterations); 0: never. Replayed on 185 structures of the four
     # examples (benchmarks/multistart_policies.py, docs/performance.md): F = 2 kept every
     # status and optimum, -20 % of the 3T3R sample's IPOPT CPU
     stop_after_infeasible: int = 2

@@ -35,3 +35,12 @@ def raises(arg):
     if arg == "bad":
         raise RuntimeError("a bug in one job")
     return arg
+
+
+def note_pid(folder):
+    """A warm-up: notes the worker's pid (a file per worker process)."""
+    (Path(folder) / f"{os.getpid()}.warm").write_text("")
+
+
+def pid_of_worker(arg):
+    return os.getpid()

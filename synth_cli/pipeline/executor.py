@@ -46,9 +46,11 @@ def _single_thread_env() -> None:
         os.environ.setdefault(var, "1")
 
 
-def _worker_init(parent: int) -> None:
+def _worker_init(parent: int, warm=None) -> None:
     """In each pool worker: one BLAS thread, and end with the run even when it is SIGKILLed
-    (Linux: the kernel sends SIGKILL to the worker when its parent dies)."""
+    (Linux: the kernel sends SIGKILL to the worker when its parent dies); then `warm`
+    ((callable, args) or None: e.g. the imports and input files of the jobs to come; it
+    must not raise, a failing initializer breaks the pool)."""
     _single_thread_env()
     try:
         import ctypes
@@ -60,6 +62,8 @@ def _worker_init(parent: int) -> None:
         pass
     if os.getppid() != parent:  # the parent died before prctl took effect
         os._exit(1)
+    if warm is not None:
+        warm[0](*warm[1])
 
 
 def stop_pool(pool: cf.ProcessPoolExecutor, grace_s: float = 5.0) -> None:
@@ -102,19 +106,34 @@ class ProcessExecutor:
     """A process pool. When a worker dies the pool is replaced: the jobs that were running
     then (found by their marker files) are rerun one at a time in a pool of their own, so an
     innocent job that ran beside the culprit is not blamed; the others are resubmitted. A job
-    whose worker dies twice fails alone."""
+    whose worker dies twice fails alone.
 
-    def __init__(self, workers: int):
+    `start` spawns the workers before `run` (they start up while the caller goes on); a pool
+    whose jobs all finished is shut down without waiting for its workers to exit, `close`
+    waits for them."""
+
+    def __init__(self, workers: int, warm=None):
         if workers < 1:
             raise ConfigError(f"--workers: must be at least 1, got {workers}")
         self.workers = workers
+        self.warm = warm  # (callable, args) run in every worker when it starts, or None
         _single_thread_env()
         self._ctx = multiprocessing.get_context("spawn")
         self._live: cf.ProcessPoolExecutor | None = None
+        self._started = False  # _live was started by `start` and has run no batch yet
+        self._retired: list = []  # manager threads of finished pools (their workers exit)
 
     def _pool(self, workers: int):
-        return cf.ProcessPoolExecutor(workers, mp_context=self._ctx,
-                                      initializer=_worker_init, initargs=(os.getpid(),))
+        return cf.ProcessPoolExecutor(workers, mp_context=self._ctx, initializer=_worker_init,
+                                      initargs=(os.getpid(), self.warm))
+
+    def start(self, jobs: int | None = None) -> None:
+        """Spawn min(workers, jobs) workers now; the first batch of `run` uses them."""
+        if self._live is not None:
+            return
+        self._live, self._started = self._pool(self.workers), True
+        for _ in range(min(self.workers, self.workers if jobs is None else jobs)):
+            self._live.submit(int)  # a pool spawns a worker per submitted item, up to workers
 
     def run(self, jobs: list[Job]) -> Iterator[Outcome]:
         with tempfile.TemporaryDirectory(prefix="synth-jobs-") as folder:
@@ -122,9 +141,15 @@ class ProcessExecutor:
 
     def _batch(self, jobs: list[Job], workers: int, folder: Path, attempts: dict, done: dict):
         """Run jobs on one pool until all finish or the pool breaks; returns crashed keys."""
-        pool = self._live = self._pool(workers)
+        if self._started and workers == self.workers:
+            pool = self._live
+        else:
+            if self._live is not None:
+                stop_pool(self._live)
+            pool = self._live = self._pool(workers)
+        self._started = False
         futures = {}
-        broken = False
+        broken = finished = False
         try:
             for job in jobs:
                 attempts[job.key] += 1
@@ -140,11 +165,16 @@ class ProcessExecutor:
                     done[key] = Outcome(key, error=f"{type(exc).__name__}: {exc}",
                                         attempts=attempts[key])
                 yield done[key]
+            finished = not broken
         except BaseException:  # interrupted (or closed early): do not wait for running jobs
             stop_pool(pool)
             raise
         finally:
-            pool.shutdown(wait=not broken, cancel_futures=True)
+            if finished:  # every job done: the workers exit while the caller goes on
+                self._retired.append(getattr(pool, "_executor_manager_thread", None))
+                pool.shutdown(wait=False)  # (its manager thread joins the workers)
+            else:
+                pool.shutdown(wait=not broken, cancel_futures=True)
             self._live = None
         crashed = {p.read_text() for p in folder.glob("*.running")} if broken else set()
         for p in folder.glob("*.running"):
@@ -182,10 +212,16 @@ class ProcessExecutor:
             pending = [j for j in pending if j.key not in done and j.key not in crashed]
 
     def close(self) -> None:
-        """End the pool of an unfinished run (its generator may be suspended at a yield)."""
+        """End the pool of an unfinished run (its generator may be suspended at a yield) and
+        wait for the workers of finished pools to exit."""
         if self._live is not None:
             stop_pool(self._live)
             self._live = None
+            self._started = False
+        while self._retired:
+            thread = self._retired.pop()
+            if thread is not None:
+                thread.join()
 
 
 def connect_dask(address: str, timeout_s: float = 10.0):
@@ -279,11 +315,12 @@ class DaskExecutor:
         self.client = None
 
 
-def make_executor(workers: int | None, scheduler: str | None):
+def make_executor(workers: int | None, scheduler: str | None, warm=None):
+    """warm: (callable, args) run once in every local worker process when it starts."""
     if scheduler:
         return DaskExecutor(scheduler)
     if workers is None:
         workers = os.cpu_count() or 1
     if workers < 1:
         raise ConfigError(f"--workers: must be at least 1, got {workers}")
-    return InlineExecutor() if workers == 1 else ProcessExecutor(workers)
+    return InlineExecutor() if workers == 1 else ProcessExecutor(workers, warm)

@@ -23,6 +23,7 @@ from ..results.lock import OutputLock
 from ..results.writer import RunHeader, check_output_folder
 from .executor import Job, make_executor
 from .job import task_catalogs
+from .warm import warm_up
 from .signals import hold_for_tests, signal_name, signal_number
 
 log = logging.getLogger(__name__)
@@ -176,26 +177,40 @@ def run(task_path, options: RunOptions, job: Callable[[JobSpec], StructureResult
     start = time.monotonic()
     task_path = Path(task_path)
     task = load_task(task_path)
-    task_catalogs(task)  # every input is checked before any output is touched
-    seed = task.seed if options.seed is None else options.seed
     structures = select_structures(task, options.structures)
-    names = tuple(s.name for s in structures)
-    check_memory(task, max(len(s.joints) for s in structures), len(structures),
-                 parallel_jobs(options.workers, options.scheduler, len(structures)))
-    traj = build_trajectory(task)
-    text = normalized_task_text(task)
-    header = RunHeader(seed=seed, task_text=text,
-                       task_sha256=hashlib.sha256(text.encode()).hexdigest(),
-                       trajectory=trajectory_arrays(traj), gravity=task.gravity_m_s2,
-                       structures=names, environment=environment_json(task))
-    check_output_folder(options.output)
-    with OutputLock(options.output):  # one writer per results file, before anything is touched
-        return _run_locked(options, header, names, task_path, seed, job, progress_factory, start)
+    raw_text = task_path.read_text()
+    executor = None
+    if not options.scheduler:  # local workers start up while the inputs are checked
+        executor = make_executor(options.workers, None,
+                                 warm=(warm_up, (raw_text, str(task_path.resolve()))))
+        if hasattr(executor, "start"):
+            executor.start(len(structures))
+    try:
+        task_catalogs(task)  # every input is checked before any output is touched
+        seed = task.seed if options.seed is None else options.seed
+        names = tuple(s.name for s in structures)
+        check_memory(task, max(len(s.joints) for s in structures), len(structures),
+                     parallel_jobs(options.workers, options.scheduler, len(structures)))
+        traj = build_trajectory(task)
+        text = normalized_task_text(task)
+        header = RunHeader(seed=seed, task_text=text,
+                           task_sha256=hashlib.sha256(text.encode()).hexdigest(),
+                           trajectory=trajectory_arrays(traj), gravity=task.gravity_m_s2,
+                           structures=names, environment=environment_json(task))
+        check_output_folder(options.output)
+        with OutputLock(options.output):  # one writer per results file, before any output
+            return _run_locked(options, header, names, task_path, raw_text, seed, job,
+                               progress_factory, start, executor)
+    except BaseException:
+        if executor is not None:
+            executor.close()
+        raise
 
 
-def _run_locked(options: RunOptions, header: RunHeader, names, task_path: Path, seed: int, job,
-                progress_factory, start: float) -> RunSummary:
-    executor = make_executor(options.workers, options.scheduler)
+def _run_locked(options: RunOptions, header: RunHeader, names, task_path: Path, raw_text: str,
+                seed: int, job, progress_factory, start: float, executor=None) -> RunSummary:
+    if executor is None:
+        executor = make_executor(options.workers, options.scheduler)
     try:
         writer = ResultsWriter(options.output, header, resume=options.resume,
                                overwrite=options.overwrite)
@@ -204,7 +219,6 @@ def _run_locked(options: RunOptions, header: RunHeader, names, task_path: Path, 
         raise
     done = writer.done()
     todo = [n for n in names if n not in done]
-    raw_text = task_path.read_text()
     job = job or default_job()
     bar = progress_factory(total=len(names), initial=len(names) - len(todo)) \
         if progress_factory else None

@@ -1,0 +1,64 @@
+"""Workers started before the jobs (`ProcessExecutor.start`, `synth run`'s start-up): every
+worker runs its warm-up before any job, a run whose inputs turn out bad leaves no worker
+behind, and the warm-up (the job's imports and the task's catalogs) never raises."""
+
+from __future__ import annotations
+
+import multiprocessing
+from pathlib import Path
+
+import pytest
+
+import jobs_for_tests as jobs
+from synth_cli.errors import SynthError
+from synth_cli.pipeline.executor import Job, ProcessExecutor
+
+TASK = Path(__file__).parent / "resources" / "tiny_2t1r.yaml"
+
+
+def test_started_workers_warm_up_before_their_jobs(tmp_path):
+    ex = ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),)))
+    ex.start(jobs=2)
+    try:
+        out = {o.key: o.value for o in ex.run([Job(str(k), jobs.pid_of_worker, k)
+                                                for k in range(6)])}
+    finally:
+        ex.close()
+    warmed = {int(p.stem) for p in tmp_path.glob("*.warm")}
+    assert len(warmed) == 2 and set(out.values()) <= warmed
+    assert not multiprocessing.active_children()       # close() waited for every worker
+
+
+def test_started_and_closed_without_jobs_leaves_no_worker(tmp_path):
+    ex = ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),)))
+    ex.start(jobs=1)
+    ex.close()
+    assert not multiprocessing.active_children()
+    assert len(list(tmp_path.glob("*.warm"))) <= 1     # one worker for one job
+
+
+def test_a_bad_catalog_found_after_the_workers_started(tmp_path):
+    from synth_cli.pipeline.run import RunOptions, run
+
+    bad = tmp_path / "motors.yaml"
+    bad.write_text("motors: [{name: m, rated_torque: -1 Nm}]\n")
+    task = tmp_path / "task.yaml"
+    task.write_text(TASK.read_text() + f"catalogs: {{motors: {bad}}}\n")
+    out = tmp_path / "r.h5"
+    with pytest.raises(SynthError, match="motors.yaml"):
+        run(task, RunOptions(output=out, workers=2, progress=False))
+    assert not multiprocessing.active_children()
+    assert not out.exists() and not list(tmp_path.glob("r.h5*"))
+
+
+def test_warm_up_loads_the_catalogs_and_never_raises(tmp_path):
+    from synth_cli.catalog import load as catalog_load
+    from synth_cli.catalog import DEFAULT_DIR
+    from synth_cli.pipeline.warm import warm_up
+
+    catalog_load._LOADED.clear()
+    warm_up(TASK.read_text(), str(TASK))
+    paths = {path for _, path, _ in catalog_load._LOADED}
+    assert {str(DEFAULT_DIR / f"{n}.yaml") for n in ("motors", "gears", "tubes")} <= paths
+    warm_up("dof: [unclosed", str(tmp_path / "task.yaml"))            # bad YAML
+    warm_up(TASK.read_text().replace("2T1R", "9T9R"), str(TASK))      # bad task

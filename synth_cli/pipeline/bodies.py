@@ -25,10 +25,12 @@ def _bodies(task, cand) -> RobotBodies:
 
 
 def _endpoints(bodies: RobotBodies, cand):
-    """The bodies' world endpoints (a, b) on every sample of the candidate's trajectory."""
-    from ..symbolic import build_model
+    """The bodies' world endpoints (a, b) on every sample of the candidate's trajectory
+    (the structure's shared model, `canonical_model`: the same bits as the chain's own)."""
+    from ..regressors.stack import canonical_model
 
-    return bodies.endpoints(*frames_at(build_model(cand.chain), cand.q, cand.rho_vector))
+    model, shift = canonical_model(cand.chain)
+    return bodies.endpoints(*frames_at(model, cand.q + shift, cand.rho_vector))
 
 
 def candidate_budgets(task, cand):

@@ -145,6 +145,15 @@ def canonical(chain: Chain) -> tuple[Chain, np.ndarray]:
     return Chain(chain.name, joints, base=chain.base, ee=chain.ee), shift
 
 
+def canonical_model(chain: Chain):
+    """(the ChainModel of `canonical(chain)`, the offsets), built once for all candidates of a
+    structure: its functions at q + offsets (numpy's addition, the one the chain's own
+    expressions do first) give the chain's values bit for bit, without a model of its own
+    (an fk Function and its mapped buffers: about 5 ms per candidate)."""
+    chain0, shift = canonical(chain)
+    return _model(chain0), shift
+
+
 def compute_stack(chain: Chain, rho, q, qd, qdd, gravity, t=None,
                   wrenches: bool = True) -> RegressorStack:
     """Compute the stacks without any cache (one compiled evaluation per regressor)."""

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..regressors.stack import _model
+from ..regressors.stack import canonical_model
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,9 +32,9 @@ class LinkGeometry:
 
 
 def link_geometry(chain, rho) -> LinkGeometry:
-    model = _model(chain)
+    model, shift = canonical_model(chain)  # the same bits as chain's own model at q = 0
     n = chain.n
-    frames, t_ee = model.fk(np.zeros(n), np.asarray(rho, dtype=float))
+    frames, t_ee = model.fk(np.zeros(n) + shift, np.asarray(rho, dtype=float))
     frames = np.asarray(frames.full()).reshape(4, n + 1, 4).transpose(1, 0, 2)
     t_ee = np.asarray(t_ee.full())
     inv = [np.linalg.inv(f) for f in frames]

@@ -62,3 +62,19 @@ def test_warm_up_loads_the_catalogs_and_never_raises(tmp_path):
     assert {str(DEFAULT_DIR / f"{n}.yaml") for n in ("motors", "gears", "tubes")} <= paths
     warm_up("dof: [unclosed", str(tmp_path / "task.yaml"))            # bad YAML
     warm_up(TASK.read_text().replace("2T1R", "9T9R"), str(TASK))      # bad task
+
+
+def test_a_jobs_task_is_parsed_once_per_text(tmp_path):
+    from synth_cli.errors import ConfigError
+    from synth_cli.pipeline.warm import job_task
+    from synth_cli.task import load_task
+
+    text = TASK.read_text()
+    first = job_task(text, str(TASK))
+    assert job_task(text, str(TASK)) is first and first == load_task(TASK)
+    edited = job_task(text.replace("seed: 3", "seed: 4"), str(TASK))
+    assert edited.seed == 4 and first.seed == 3
+    bad = text.replace("2T1R", "9T9R")
+    for _ in range(2):                                  # errors are raised every time
+        with pytest.raises(ConfigError):
+            job_task(bad, str(TASK))

@@ -27,7 +27,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from ..errors import SynthError
 from ..results import Status, StructureResult
@@ -187,7 +186,8 @@ def _run(spec) -> StructureResult:
     from ..regressors import regressor_stack
     from ..selection import SelectionSettings, design_problem, select_drivetrain
     from ..structures import get_structure
-    from ..task import build_trajectory, parse_task
+    from ..task import build_trajectory
+    from .warm import job_task
 
     timings: dict[str, float] = {}
 
@@ -202,7 +202,7 @@ def _run(spec) -> StructureResult:
         finally:
             timings[stage] = timings.get(stage, 0.0) + time.perf_counter() - t0
 
-    task = parse_task(yaml.safe_load(spec.task_text), Path(spec.task_path))
+    task = job_task(spec.task_text, spec.task_path)  # parsed once per process
     structure = get_structure(spec.structure)
     rng_kin, rng_sel = (np.random.default_rng(s)
                         for s in structure_seed(spec.seed, structure.name).spawn(2))

@@ -8,27 +8,37 @@ worker's first job that now overlap with the main process's own start-up.
 
 from __future__ import annotations
 
+import functools
 import logging
 
 log = logging.getLogger(__name__)
+
+
+@functools.lru_cache(maxsize=4)
+def job_task(task_text: str, task_path: str):
+    """The task of a job, parsed once per process (PyYAML and validation took about 9 ms per
+    structure); parse errors are raised, never kept. The Task is frozen and its trajectory
+    file (a CSV) is read by `build_trajectory` in every job, as before."""
+    from pathlib import Path
+
+    import yaml
+
+    from ..task import parse_task
+
+    return parse_task(yaml.safe_load(task_text), Path(task_path))
 
 
 def warm_up(task_text: str, task_path: str) -> None:
     """Import the job's modules, parse the task and load its catalogs; never raises (a failing
     pool initializer breaks the pool; the main process reports every input error itself)."""
     try:
-        from pathlib import Path
-
-        import yaml
-
         from ..kinematics import synthesize  # noqa: F401 - the imports of job._run
         from ..regressors import regressor_stack  # noqa: F401
         from ..selection import select_drivetrain  # noqa: F401
         from ..structures import get_structure  # noqa: F401
-        from ..task import parse_task
         from .bodies import candidate_budgets  # noqa: F401
         from .job import task_catalogs
 
-        task_catalogs(parse_task(yaml.safe_load(task_text), Path(task_path)))
+        task_catalogs(job_task(task_text, task_path))
     except Exception as exc:  # noqa: BLE001 - the job itself reports what is wrong
         log.debug("worker warm-up: %s", exc)

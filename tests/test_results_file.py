@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import time
 
 import h5py
 import numpy as np
@@ -137,12 +138,29 @@ def test_incremental_file_matches_a_file_written_from_scratch(tmp_path):
     resumed._update()
     write_atomically_scratch(resumed, scratch)
     assert _contents(path) == _contents(scratch)
-    resumed.finalize()
+    resumed.add(_result("B", 0.7))  # replaced after the last update: not in the snapshot yet
+    resumed.finalize()  # from the snapshot
     assert resumed._snapshot is None and ResultsReader(path).attrs["complete"]
-    assert ResultsReader(path).names == ["D", "A", "B", "C"]
+    assert ResultsReader(path).names == ["D", "B", "A", "C"]
+    write_atomically_scratch(resumed, scratch, complete=True)
+    assert _contents(path) == _contents(scratch)
+    assert not resumed.parts.exists()
 
 
-def write_atomically_scratch(writer, target):
+def test_final_file_without_a_snapshot_is_written_from_scratch(tmp_path):
+    path, scratch = tmp_path / "r.h5", tmp_path / "s.h5"
+    w = ResultsWriter(path, _header(names=("A", "B")), min_rebuild_interval_s=1e9)
+    w._last_rebuild = time.monotonic()  # every add throttled: no snapshot
+    w.add(_result("A", 1.0))
+    w.add(_result("B", 2.0))
+    assert w._snapshot is None
+    w.finalize()
+    write_atomically_scratch(w, scratch, complete=True)
+    assert path.read_bytes() == scratch.read_bytes()
+    assert ResultsReader(path).attrs["complete"]
+
+
+def write_atomically_scratch(writer, target, complete=False):
     from synth_cli.results.writer import write_atomically
 
-    write_atomically(target, lambda buffer: writer._write_file(buffer, False))
+    write_atomically(target, lambda buffer: writer._write_file(buffer, complete))

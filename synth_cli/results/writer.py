@@ -10,7 +10,10 @@ folder is removed. `--resume` reads both and skips every finished structure.
 During a run the file is kept open in memory (`_Snapshot`): a rebuild adds only the structures
 that finished since the last one and rewrites the ranking, then the whole file's bytes replace
 the file on disk (a run no longer serializes every structure again at every rebuild). The final
-file, and the file left by an interrupted run, are written from scratch.
+file comes from the same snapshot (marked complete; the same datasets and attributes as a file
+written from scratch, which serialized every structure again at the end of the run: 0.3-0.8 s
+for the planar example at load 7); the file left by an interrupted run, and a final file
+without a snapshot, are written from scratch.
 """
 
 from __future__ import annotations
@@ -252,13 +255,13 @@ class ResultsWriter:
         self._last_rebuild = time.monotonic()
         self._rebuild_cost = self._last_rebuild - start
 
-    def _update(self) -> None:
-        """The file on disk with every result so far (complete=False), from the snapshot."""
+    def _update(self, complete: bool = False) -> None:
+        """The file on disk with every result so far, from the snapshot."""
         start = time.monotonic()
         try:
             if self._snapshot is None:
                 self._snapshot = _Snapshot(self.header)
-            data = self._snapshot.update(self.results, self.ranking())
+            data = self._snapshot.update(self.results, self.ranking(), complete)
         except BaseException:  # a half-written snapshot is never used again
             self._drop_snapshot()
             raise
@@ -280,9 +283,14 @@ class ResultsWriter:
             _write_ranking(f, self.ranking())
 
     def finalize(self) -> None:
-        """Write the complete file and remove the shards."""
+        """Write the complete file (from the snapshot when there is one) and remove the
+        shards."""
         missing = set(self.header.structures) - set(self.results)
-        self.rebuild(complete=not missing)
+        if self._snapshot is not None:
+            self._update(complete=not missing)
+            self._drop_snapshot()
+        else:
+            self.rebuild(complete=not missing)
         if not missing:
             shutil.rmtree(self.parts, ignore_errors=True)
 
@@ -312,7 +320,9 @@ class _Snapshot:
         self.group = self.file.create_group(L.STRUCTURES)
         self.written: dict[str, StructureResult] = {}
 
-    def update(self, results: dict[str, StructureResult], ranked) -> bytes:
+    def update(self, results: dict[str, StructureResult], ranked,
+               complete: bool = False) -> bytes:
+        self.file.attrs["complete"] = bool(complete)
         for name in sorted(results):
             if self.written.get(name) is not results[name]:
                 if name in self.group:

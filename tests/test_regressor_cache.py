@@ -277,3 +277,42 @@ def test_cache_size_is_bounded_least_recently_used_first(tmp_path):
     total = sum(cache.path(k).stat().st_size for k, p in zip(keys, present) if p)
     assert total <= cache.max_bytes
     assert present[0] and present[-1] and not present[1]
+
+
+def _write_dense_entry(cache: RegressorCache, stack):
+    """An entry as synth wrote it before the sparse layout (dense LZF phi_wrench)."""
+    from synth_cli.regressors import cache as module
+
+    names = module._LAYOUTS[module.FORMAT]
+    arrays = {**module._stack_arrays(stack), "phi_wrench": stack.phi_wrench}
+    path = cache.path(stack.key)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = module.FORMAT
+        f.attrs["key"] = stack.key
+        f.attrs["names"] = np.array(stack.base.names, dtype=h5py.string_dtype())
+        for name in names:
+            a = arrays[name]
+            if name in ("phi_beta", "phi_wrench", "q", "qd", "qdd") and a.size > 1024:
+                f.create_dataset(name, data=a, chunks=(min(a.shape[0], 128),) + a.shape[1:],
+                                 compression="lzf", shuffle=True)
+            else:
+                f.create_dataset(name, data=a)
+        f.attrs["checksum"] = module._checksum(stack.key, arrays, names)
+    return path
+
+
+def test_entries_of_the_dense_layout_are_still_hits(tmp_path):
+    chain, rho, t, q, qd, qdd = _case()
+    fresh = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=False)
+    cache = RegressorCache(tmp_path)
+    path = _write_dense_entry(cache, fresh)
+    hit = regressor_stack(chain, rho, q, qd, qdd, G, t, cache=cache)
+    assert hit.from_cache
+    assert hit.phi_wrench.tobytes() == fresh.phi_wrench.tobytes()
+    assert hit.phi_beta.tobytes() == fresh.phi_beta.tobytes()
+    _change_value(path)                                 # a damaged one is still rebuilt
+    with pytest.warns(CacheWarning):
+        assert not regressor_stack(chain, rho, q, qd, qdd, G, t, cache=cache).from_cache
+    with h5py.File(path) as f:                          # and rewritten sparse
+        assert "phi_wrench" not in f and f.attrs["format"].endswith("-sparse")

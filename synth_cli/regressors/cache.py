@@ -9,8 +9,10 @@ of them) with their values at every sample (`phi_wrench_values`, uncompressed); 
 gives the same bits (-0.0 and every other value are kept, the dropped entries are +0.0 at every
 sample). The LZF-compressed dense stack this replaced took 25-40 ms to decompress per planar
 entry, the sparse one 1-2 ms, and it is smaller. The trajectory samples are chunked and
-LZF-compressed. Every entry stores its key and a SHA-256 checksum of its stored arrays; an entry
-that fails either check, or cannot be read at all, is rebuilt with a warning and never used.
+LZF-compressed. Entries of the dense layout written before (attribute `format` without
+"-sparse") are read as well: the key is unchanged. Every entry stores its key and a SHA-256
+checksum of its stored arrays; an entry that fails either check, or cannot be read at all, is
+rebuilt with a warning and never used.
 
 Default folder: `$SYNTH_CACHE_DIR/regressors`, else `$XDG_CACHE_HOME/synth/regressors`, else
 `~/.cache/synth/regressors`. The folder is bounded (default 2 GiB, `$SYNTH_CACHE_MAX_BYTES`):
@@ -43,6 +45,10 @@ from .stack import FORMAT, RegressorStack, compute_stack, stack_key
 log = logging.getLogger(__name__)
 _ARRAYS = ("rho", "gravity", "q", "qd", "qdd", "t", "K", "independent", "zero_mask",
            "phi_beta", "phi_wrench_shape", "phi_wrench_columns", "phi_wrench_values")
+SPARSE = FORMAT + "-sparse"  # the layout written: phi_wrench sparse
+# entry layouts read (attribute `format` -> stored arrays, the checksum's order); the key
+# (stack.FORMAT) stays: entries written before the sparse layout are still hits
+_LAYOUTS = {FORMAT: _ARRAYS[:10] + ("phi_wrench",), SPARSE: _ARRAYS}
 _COMPRESSED = {"phi_beta", "q", "qd", "qdd"}
 STALE_TMP_S = 3600.0
 
@@ -63,9 +69,9 @@ def _unlink(path: Path) -> bool:
         return False
 
 
-def _checksum(key: str, arrays: dict[str, np.ndarray | None]) -> str:
+def _checksum(key: str, arrays: dict[str, np.ndarray | None], names=_ARRAYS) -> str:
     h = hashlib.sha256(key.encode())
-    for name in _ARRAYS:
+    for name in names:
         a = arrays.get(name)
         h.update(f"|{name}:".encode())
         if a is not None:
@@ -121,16 +127,17 @@ class RegressorCache:
             return None
         try:
             with h5py.File(path, "r") as f:
-                if f.attrs.get("key") != key or f.attrs.get("format") != FORMAT:
+                layout = _LAYOUTS.get(f.attrs.get("format"))
+                if f.attrs.get("key") != key or layout is None:
                     raise CacheError(f"{path}: stored key does not match")
                 present = set(f)
-                arrays = {name: (f[name][()] if name in present else None) for name in _ARRAYS}
+                arrays = {name: (f[name][()] if name in present else None) for name in layout}
                 names = tuple(str(x) for x in f.attrs["names"])
                 stored = f.attrs.get("checksum")
         except (OSError, KeyError, ValueError, CacheError) as exc:
             self._bad(path, f"unreadable ({exc})")
             return None
-        if stored != _checksum(key, arrays):
+        if stored != _checksum(key, arrays, layout):
             self._bad(path, "checksum mismatch")
             return None
         try:
@@ -139,8 +146,8 @@ class RegressorCache:
             pass
         base = BaseParameters(tuple(int(i) for i in arrays["independent"]), names,
                               tuple(arrays["rho"].tolist()), arrays["K"], arrays["zero_mask"])
-        phi_wrench = None
-        if arrays["phi_wrench_shape"] is not None:
+        phi_wrench = arrays.get("phi_wrench")  # the dense layout
+        if arrays.get("phi_wrench_shape") is not None:
             phi_wrench = dense(arrays["phi_wrench_shape"], arrays["phi_wrench_columns"],
                                arrays["phi_wrench_values"])
         return RegressorStack(chain, arrays["rho"], arrays["gravity"], arrays["t"], arrays["q"],
@@ -197,7 +204,7 @@ class RegressorCache:
     def _write(buffer, stack: RegressorStack) -> None:
         arrays = _stack_arrays(stack)
         with h5py.File(buffer, "w") as f:
-            f.attrs["format"] = FORMAT
+            f.attrs["format"] = SPARSE
             f.attrs["key"] = stack.key
             f.attrs["synth_version"] = __version__
             f.attrs["chain"] = repr(stack.chain)

@@ -23,7 +23,7 @@ from ..errors import ConfigError
 from ..symbolic import BaseParameters, build_model, compiled, identify_base_parameters
 from ..symbolic.baseparams import base_regressor_function
 
-FORMAT = "synth-regressor-stack-2"  # 2: the wrench stack stored sparse (regressors/cache.py)
+FORMAT = "synth-regressor-stack-1"  # of the key (the stacks); cache.py: entry layouts
 IDENTIFY = {"n_samples": 40, "seed": 0}  # settings of identify_base_parameters (part of the key)
 
 

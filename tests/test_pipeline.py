@@ -199,13 +199,21 @@ def test_interrupt_while_the_final_file_is_written(reference, tmp_path, monkeypa
     from synth_cli.results import writer as writer_module
 
     real = writer_module.ResultsWriter._write_file
+    real_update = writer_module._Snapshot.update
 
     def interrupted(self, tmp, complete):
         if complete:
-            real(self, tmp, complete)  # the temporary file exists when the interrupt comes
+            real(self, tmp, complete)  # the complete file is built when the interrupt comes
             raise KeyboardInterrupt
         real(self, tmp, complete)
+
+    def interrupted_update(self, results, ranked, complete=False):  # the final file's path
+        data = real_update(self, results, ranked, complete)
+        if complete:
+            raise KeyboardInterrupt
+        return data
     monkeypatch.setattr(writer_module.ResultsWriter, "_write_file", interrupted)
+    monkeypatch.setattr(writer_module._Snapshot, "update", interrupted_update)
     with pytest.raises(SystemExit) as exc:
         run(tmp_path, "f.h5", "--workers", "1")
     assert exc.value.code == 130
@@ -214,6 +222,7 @@ def test_interrupt_while_the_final_file_is_written(reference, tmp_path, monkeypa
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
     ResultsReader(tmp_path / "f.h5")
     monkeypatch.setattr(writer_module.ResultsWriter, "_write_file", real)
+    monkeypatch.setattr(writer_module._Snapshot, "update", real_update)
     assert run(tmp_path, "f.h5", "--workers", "1", "--resume") == 0
     assert digest(tmp_path / "f.h5") == digest(reference)
 

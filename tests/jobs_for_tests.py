@@ -42,5 +42,17 @@ def note_pid(folder):
     (Path(folder) / f"{os.getpid()}.warm").write_text("")
 
 
+def slow_exit(folder):
+    """A warm-up: the worker's interpreter teardown takes 5 s, then notes the pid."""
+    import atexit
+    import time
+
+    def teardown():
+        time.sleep(5.0)
+        (Path(folder) / f"{os.getpid()}.exited").write_text("")
+
+    atexit.register(teardown)
+
+
 def pid_of_worker(arg):
     return os.getpid()

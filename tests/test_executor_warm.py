@@ -25,8 +25,25 @@ def test_started_workers_warm_up_before_their_jobs(tmp_path):
     finally:
         ex.close()
     warmed = {int(p.stem) for p in tmp_path.glob("*.warm")}
-    assert len(warmed) == 2 and set(out.values()) <= warmed
-    assert not multiprocessing.active_children()       # close() waited for every worker
+    # every worker that ran a job had warmed up first (a worker still warming up when the
+    # other one had done all jobs is ended by close() before its warm-up finished)
+    assert 1 <= len(warmed) <= 2 and set(out.values()) <= warmed
+    assert not multiprocessing.active_children()       # close() reaped every worker
+
+
+def test_close_ends_idle_workers_without_their_teardown(tmp_path):
+    """The workers of a finished pool are idle: close() ends them (SIGTERM) and reaps them
+    instead of waiting for their interpreter's teardown (here an atexit hook of 5 s)."""
+    ex = ProcessExecutor(2, warm=(jobs.slow_exit, (str(tmp_path),)))
+    ex.start(jobs=2)
+    try:
+        out = {o.key: o.value for o in ex.run([Job(str(k), jobs.pid_of_worker, k)
+                                                for k in range(4)])}
+    finally:
+        ex.close()
+    assert len(out) == 4
+    assert not multiprocessing.active_children()
+    assert not list(tmp_path.glob("*.exited"))         # no worker reached the end of its hook
 
 
 def test_started_and_closed_without_jobs_leaves_no_worker(tmp_path):

@@ -171,7 +171,8 @@ class ProcessExecutor:
             raise
         finally:
             if finished:  # every job done: the workers exit while the caller goes on
-                self._retired.append(getattr(pool, "_executor_manager_thread", None))
+                procs = list((getattr(pool, "_processes", None) or {}).values())
+                self._retired.append((getattr(pool, "_executor_manager_thread", None), procs))
                 pool.shutdown(wait=False)  # (its manager thread joins the workers)
             else:
                 pool.shutdown(wait=not broken, cancel_futures=True)
@@ -213,15 +214,22 @@ class ProcessExecutor:
 
     def close(self) -> None:
         """End the pool of an unfinished run (its generator may be suspended at a yield) and
-        wait for the workers of finished pools to exit."""
+        the workers of finished pools: they are idle (every job's result has arrived), so
+        they get SIGTERM instead of the interpreter's teardown (0.3-0.5 s at the end of a
+        run), and are reaped."""
         if self._live is not None:
             stop_pool(self._live)
             self._live = None
             self._started = False
         while self._retired:
-            thread = self._retired.pop()
+            thread, procs = self._retired.pop()
+            for p in procs:
+                if p.is_alive():
+                    p.terminate()
             if thread is not None:
                 thread.join()
+            for p in procs:
+                p.join()
 
 
 def connect_dask(address: str, timeout_s: float = 10.0):

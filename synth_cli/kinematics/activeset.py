@@ -36,16 +36,9 @@ clearance row of the full NLP holds at it:
    plane count as holding in 2 (the plane is exact and PLANE_SLACK_M covers IPOPT's
    tolerance), so such a result is a KKT point of the full NLP with the planes in place of
    those rows.
-With PLANE_KEYPOINTS (off by default: measured slower, docs/performance.md "Separating
-planes only at some keypoints"), an active pair is a plane only at the keypoints where it came
-within PLANE_BAND_M of its bound (exact distances at the result that activated it, or a
-later one, and PLANE_NEIGHBOURS keypoints either side; `Loop2Problem.nlp_rows_at`) and its
-clearance row at the others; `Run.rows` is then per keypoint and row (BOUNDED | PLANE), and
-carried to later starts so. It cut the plane variables by a third at most (the keypoints
-near a bound, united over the starts, are most of them), and the kinked rows at the other
-keypoints cost more iterations than the smaller systems saved. Planes at the near keypoints
-only, nothing at the others, and carrying planes only at the keypoints near their bound
-cost more rounds (a solve from the start each) than they saved.
+Planes only at the keypoints where a pair comes close (its row, or nothing, at the others)
+cost more iterations or rounds than the smaller systems saved (docs/performance.md
+"Separating planes only at some keypoints"; the switch for it was removed again).
 A step that does not converge ends the start with its status. From the start, not from the
 colliding result: from there IPOPT pushed each keypoint out on its nearest side, so the links
 passed through each other between keypoints (every such optimum failed the full-trajectory
@@ -65,15 +58,6 @@ from .ik import trajectory_ik
 from .nlp import Loop2Problem
 
 ROUNDS = 3
-# an active pair is a separating plane only at the keypoints where it comes within
-# PLANE_BAND_M of its bound (exact distances, at a result that activated it or a later one)
-# and PLANE_NEIGHBOURS keypoints either side; at its other keypoints, its clearance row
-# (module docstring). False: its plane at every keypoint.
-PLANE_KEYPOINTS = False
-PLANE_BAND_M = 0.03
-PLANE_NEIGHBOURS = 1
-# Run.rows with PLANE_KEYPOINTS: per keypoint and row, BOUNDED | PLANE
-BOUNDED, PLANE = 1, 2
 _CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
@@ -90,40 +74,19 @@ class Run:
     rows: np.ndarray | None = None
 
 
-def _trajectory_pairs(problem: Loop2Problem, kin, x) -> dict:
-    """The pairs closer than the safety distance plus half the NLP margin on any sample of
-    the whole trajectory at x: label -> the keypoints next to those samples (the two around
-    each; empty when the inverse kinematics fails there: the candidate's check reports
-    that)."""
+def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
+    """Labels of the pairs closer than the safety distance plus half the NLP margin on any
+    sample of the whole trajectory at x (empty when the inverse kinematics fails there: the
+    candidate's check reports that)."""
     rho, _, kq, kqd, kqdd = problem.unpack(x)
     rho = np.clip(rho, problem.rho_lo, problem.rho_hi)  # as the candidate's
     q = trajectory_ik(problem, kin, rho, kq, kqd, kqdd)[0]
     if not np.all(np.isfinite(q)):
-        return {}
+        return set()
     bound = problem.environment.safety_distance_m + NLP_MARGIN_M / 2
     cl = problem.clearances(q, rho, below=bound)
-    index, out = problem.kp.index, {}
-    for j in np.flatnonzero(cl.minimum() < bound):
-        s = np.flatnonzero(cl.values[:, j] < bound)
-        after = np.clip(np.searchsorted(index, s), 0, index.size - 1)
-        out[cl.labels[j]] = set(after.tolist()) | set(np.clip(after - 1, 0, None).tolist())
-    return out
-
-
-def _close(problem: Loop2Problem, x) -> np.ndarray:
-    """(M, nc): the rows whose pair comes within PLANE_BAND_M of its bound (the safety
-    distance plus the NLP margin; exact distances) at x's keypoints, and PLANE_NEIGHBOURS
-    keypoints either side."""
-    rho, _, kq, _, _ = problem.unpack(x)
-    need = problem.environment.safety_distance_m + NLP_MARGIN_M + PLANE_BAND_M
-    cl = problem.clearances(kq, rho, below=need)
-    column = {lab: j for j, lab in enumerate(cl.labels)}
-    close = cl.values[:, [column[lab] for lab in problem.clearance_labels]] < need
-    out = close.copy()
-    for s in range(1, PLANE_NEIGHBOURS + 1):
-        out[s:] |= close[:-s]
-        out[:-s] |= close[s:]
-    return out
+    low = cl.minimum() < bound
+    return {label for label, bad in zip(cl.labels, low) if bad}
 
 
 def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = False,
@@ -151,26 +114,12 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
         return (stats["return_status"], np.asarray(sol["x"]).ravel()[:problem.nx],
                 float(sol["f"]))
 
-    nc, m = problem.n_clearance, problem.m
-    planar_row = problem.plane_unit_of_row >= 0 if nc else np.zeros(0, dtype=bool)
-    per_kp = PLANE_KEYPOINTS and bool(planar_row.any())
+    nc = problem.n_clearance
     active = np.zeros(nc, dtype=bool)  # rows of a keypoint, bounded at every keypoint
-    plane_at = np.zeros((m, nc), dtype=bool)  # per_kp: where an active plane row is a plane
-
-    def row_set():
-        if not per_kp:
-            return problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
-        planes_at = plane_at & (active & planar_row)[None, :]
-        return problem.nlp_rows_at(active[None, :] & ~planes_at, planes_at, warm)
-
     full = False
     if nc and known is not None and known.any():
-        if per_kp:
-            active |= (known & BOUNDED).any(axis=0)
-            plane_at |= (known & PLANE).astype(bool)
-        else:
-            active |= known
-        solver, lbg, ubg, planes = row_set()
+        active |= known
+        solver, lbg, ubg, planes = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
         status, x, f = step(solver, x0, lbg, ubg, planes)
     else:
         free, _, lbg, ubg = problem.nlp_free  # built first: the others only when needed
@@ -184,36 +133,23 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
         if status not in _CONVERGED:
             break
         values = np.asarray(problem.clearance_values(x)).ravel()
-        near = (~(values >= threshold)).reshape(m, nc)
+        near = (~(values >= threshold)).reshape(problem.m, nc).any(axis=0)
         # the rows of the pairs that were planes hold (the planes are exact, and their slack
         # covers IPOPT's tolerance), also where a box's ball cover is conservative
-        if planes and isinstance(planes[0], tuple):  # per keypoint
-            planar = np.concatenate([np.isin(problem.plane_unit_of_row, pk) for pk in planes])
-        else:
-            planar = np.tile(np.isin(problem.plane_unit_of_row, planes), m)
+        planar = np.tile(np.isin(problem.plane_unit_of_row, planes), problem.m)
         if np.all((values >= -tol) | planar):  # every row holds at the keypoints (not NaN)
             # a pair left out may pass through its partner between keypoints
             close = _trajectory_pairs(problem, kin, x)
-            extra = np.zeros((m, nc), dtype=bool)
-            for c, lab in enumerate(problem.clearance_labels):
-                extra[list(close.get(lab, ())), c] = True
-            if not (extra.any(axis=0) & ~active).any():
+            extra = np.array([lab in close for lab in problem.clearance_labels]) & ~active
+            if not extra.any():
                 break
             near = near | extra
-        new = near.any(axis=0) & ~active
-        if k == ROUNDS or not new.any():  # every row bounded, IPOPT decides
+        if k == ROUNDS or not np.any(near & ~active):  # every row bounded, IPOPT decides
             active[:], full = True, True
             solver, _, lo, hi = problem.nlp
             solver, planes = problem.warm_solver if warm else solver, ()
         else:
-            active |= new
-            if per_kp:  # planes where the rows came close, at this result (only grow)
-                plane_at |= near | _close(problem, x)
-            solver, lo, hi, planes = row_set()
+            active |= near
+            solver, lo, hi, planes = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
         status, x, f = step(solver, x0, lo, hi, planes)
-    rows = None if full else active
-    if per_kp and not full:
-        rows = np.where(active, BOUNDED, 0)[None, :] | np.where(
-            plane_at & (active & planar_row)[None, :], PLANE, 0)
-        rows = rows.astype(np.uint8)
-    return Run(status, its, seconds, f, x, steps, int(active.sum()), rows)
+    return Run(status, its, seconds, f, x, steps, int(active.sum()), None if full else active)

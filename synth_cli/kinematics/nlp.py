@@ -400,13 +400,12 @@ class Loop2Problem:
         loc = self._clearance_local
         return 0 if loc is None else loc["g"].numel_out(0)
 
-    def _mapped_block(self, loc, args, row0: int, columns, m: int | None = None):
+    def _mapped_block(self, loc, args, row0: int, columns):
         """(g (M nc), Jacobian values, rows, cols) of keypoint functions `loc` (a clearance or
         plane set: "g", "jac", "hess") mapped over the keypoints with `args` (the first
         shared, the others one column per keypoint), their rows starting at row0 of g;
-        columns(k): keypoint k's indices in x of the functions' inputs after the first
-        (m: mapped over m columns, not the M keypoints)."""
-        m = self.m if m is None else m
+        columns(k): keypoint k's indices in x of the functions' inputs after the first."""
+        m = self.m
         shared = [True] + [False] * (len(args) - 1)
         g_k, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
         jr, jc = _triplet(loc["jac"].sparsity_out(1))
@@ -415,9 +414,9 @@ class Loop2Problem:
         cols = np.concatenate([columns(k)[jc] for k in range(m)])
         return ca.vec(g_k), _nonzeros(jac_k), rows, cols
 
-    def _mapped_hessian(self, loc, args, lam, columns, m: int | None = None):
+    def _mapped_hessian(self, loc, args, lam, columns):
         """(values, rows, cols) of the Hessian triangle of `_mapped_block`'s rows; lam (M nc)."""
-        m = self.m if m is None else m
+        m = self.m
         shared = [True] + [False] * len(args)
         hess_k = loc["hess"].map(m, shared, [False])(
             *args, ca.reshape(lam, loc["g"].numel_out(0), m))
@@ -548,37 +547,6 @@ class Loop2Problem:
             self._subsets[key] = (solver, lbg, ubg, planes)
         return self._subsets[key]
 
-    def nlp_rows_at(self, rows_at: np.ndarray, planes_at: np.ndarray, warm: bool = False):
-        """`nlp_rows` per keypoint: the clearance rows `rows_at` (M, nc) (bool per keypoint
-        and row of a keypoint) as rows, and the separating planes of the pairs of the rows
-        `planes_at` (M, nc) at their keypoints (a pair's plane where any of its rows is
-        set). `planes` is then per keypoint (M tuples of indices into `plane_units`; the
-        solver's x: x (nx), then keypoint k's planes' variables in keypoint order). Where
-        every keypoint has the same rows, none of them a plane's, and the same planes:
-        `nlp_rows`'s NLP."""
-        unit = self.plane_unit_of_row
-        planes = tuple(tuple(sorted({int(unit[c]) for c in np.flatnonzero(a) if unit[c] >= 0}))
-                       for a in np.asarray(planes_at, dtype=bool))
-        which = tuple(tuple(int(c) for c in np.flatnonzero(a))
-                      for a in np.asarray(rows_at, dtype=bool))
-        if len(set(planes)) == 1 and len(set(which)) == 1 and all(
-                unit[c] < 0 for c in which[0]):
-            cols = tuple(sorted(set(which[0]) | {c for c in range(unit.size)
-                                                 if unit[c] in planes[0]}))
-            solver, lbg, ubg, flat = self.nlp_rows(cols, warm)
-            return solver, lbg, ubg, (flat,) * self.m if flat else ()
-        key = (which, planes, warm)
-        if key not in self._subsets:
-            if len(self._subsets) >= 2 * MAX_ROW_SETS:
-                self._subsets.clear()
-            solver, _, lbg, ubg = self._build(which, planes)
-            if warm:
-                spec, opts = self._specs[(which, planes)]
-                solver = ca.nlpsol(f"loop2_{self.structure.name}_rows_warm", "ipopt", spec,
-                                   dict(opts, **WARM_IPOPT))
-            self._subsets[key] = (solver, lbg, ubg, planes if any(planes) else ())
-        return self._subsets[key]
-
     @cached_property
     def plane_units(self) -> list[tuple]:
         """The pairs that can be separating planes (`planes.plane_rows`): ("self", i, k)
@@ -596,27 +564,17 @@ class Loop2Problem:
                  for j, u in enumerate(self.plane_units) if u[0] in PLANES}
         return np.array([label.get(lab, -1) for lab in self.clearance_labels], dtype=int)
 
-    def plane_x0(self, x: np.ndarray, planes: tuple) -> np.ndarray:
+    def plane_x0(self, x: np.ndarray, planes: tuple[int, ...]) -> np.ndarray:
         """The plane variables (M * 4 len(planes), keypoint-major) from the closest points of
-        the pairs `planes` at x's keypoints; with planes per keypoint (`nlp_rows_at`), each
-        keypoint's."""
-        if not planes or (isinstance(planes[0], tuple) and not any(planes)):
+        the pairs `planes` at x's keypoints."""
+        if not planes:
             return np.zeros(0)
         nrc = self.chain.n_rho + self.n
         pts = np.asarray(self._capsule_points(x[:nrc], np.reshape(
             x[nrc:self.nx], (self.m, 4 * self.n)).T)).T.reshape(self.m, 2, -1, 3)
-        safety = self.environment.safety_distance_m + NLP_MARGIN_M
-        if not isinstance(planes[0], tuple):
-            units = [self.plane_units[j] for j in planes]
-            return pl.plane_start(pts[:, 0], pts[:, 1], units, self.bodies.radii,
-                                  safety).ravel()
-        out = [np.zeros(0)] * self.m
-        for group, kps in pl.layout(planes, self.nx)[1]:
-            units = [self.plane_units[j] for j in group]
-            w = pl.plane_start(pts[kps, 0], pts[kps, 1], units, self.bodies.radii, safety)
-            for k, wk in zip(kps, w):
-                out[k] = wk
-        return np.concatenate(out)
+        units = [self.plane_units[j] for j in planes]
+        return pl.plane_start(pts[:, 0], pts[:, 1], units, self.bodies.radii,
+                              self.environment.safety_distance_m + NLP_MARGIN_M).ravel()
 
     @cached_property
     def _capsule_points(self) -> ca.Function:
@@ -648,29 +606,21 @@ class Loop2Problem:
                                     [ca.triu(ca.hessian(ca.dot(lam, g), zw)[0])])}
         return self._plane_fns[planes]
 
-    def _plane_columns(self, k: int, nw: int, start: int | None = None) -> np.ndarray:
-        """Indices in the NLP's x of keypoint k's [z, w] (w: nw plane variables, from
-        `start`; default: nw per keypoint after x)."""
-        start = self.nx + nw * k if start is None else start
-        return np.concatenate([self._columns(k), start + np.arange(nw)])
+    def _plane_columns(self, k: int, nw: int) -> np.ndarray:
+        """Indices in the NLP's x of keypoint k's [z, w] (w: nw plane variables)."""
+        return np.concatenate([self._columns(k), self.nx + nw * k + np.arange(nw)])
 
     def _build(self, which: tuple[int, ...] | None, planes: tuple[int, ...] = ()):
         """The NLP with the clearance rows `which` of every keypoint (None: all, (): none)
-        and the separating planes of the self-collision rows `planes` (`nlp_rows`: units at
-        every keypoint; `nlp_rows_at`: a tuple of units per keypoint); its x is x (nx)
-        followed by the planes' variables, keypoint-major."""
+        and the separating planes of the self-collision rows `planes` (`nlp_rows`); its x is
+        x (nx) followed by the planes' variables, keypoint-major."""
         n, m, nr = self.n, self.m, self.chain.n_rho
         nrc, loc = nr + n, self._kernels
         neq = loc["g"].numel_out(0) - 2
-        per_kp = bool(planes) and isinstance(planes[0], tuple)
-        if per_kp:  # planes at some keypoints (`nlp_rows_at`)
-            offsets, groups = pl.layout(planes, self.nx)
-            nx_all, nw = int(offsets[-1]), 0
-        else:
-            nw = pl.VARIABLES * len(planes)
-            nx_all = self.nx + m * nw
+        nw = pl.VARIABLES * len(planes)
+        nx_all = self.nx + m * nw
         x_all, p = ca.MX.sym("x", nx_all), ca.MX.sym("p", 1 + 2 * n)
-        x = x_all[:self.nx] if nx_all > self.nx else x_all
+        x = x_all[:self.nx] if nw else x_all
         rc, blocks = x[:nrc], ca.reshape(x[nrc:], 4 * n, m)
         w = ca.reshape(x_all[self.nx:], nw, m) if nw else None
         sign, links = p[0], p[1:]
@@ -684,38 +634,17 @@ class Loop2Problem:
             return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T, lin @ x)
         g = constraints(loc["g"].map(m, shared, [False])(*args))
         n_base = g.numel()
-        # the clearance blocks: (functions, args, columns, keypoints mapped), one per set of
-        # rows shared by keypoints (`which` per keypoint: `nlp_rows_at`), or one for all
-        cblocks = []
-        if self.n_clearance and which is not None and which and isinstance(which[0], tuple):
-            for cols_g, kps in pl.layout(which, 0)[1]:
-                cblocks.append((self._clearance_functions(cols_g), (rc, blocks[:, kps]),
-                                lambda j, kps=kps: self._columns(kps[j]), len(kps)))
-        elif self.n_clearance and self._clearance_functions(which) is not None:
-            cblocks.append((self._clearance_functions(which), (rc, blocks), self._columns, m))
-        clears = []
-        for loc_c, args_c, cols_c, count in cblocks:
-            block = self._mapped_block(loc_c, args_c, g.numel(), cols_c, count)
-            g = ca.vertcat(g, block[0])
-            clears.append(block)
-        # the plane blocks: (functions, args, columns, keypoints mapped, block)
-        pblocks = []
-        if nw:
-            pblocks.append((self._plane_functions(planes), (rc, blocks, w),
-                            partial(self._plane_columns, nw=nw), m))
-        elif per_kp:
-            for units, kps in groups:
-                nu = pl.VARIABLES * len(units)
-                wk = ca.horzcat(*[x_all[int(offsets[k]):int(offsets[k]) + nu] for k in kps])
-                cols_k = (lambda j, kps=kps, nu=nu: self._plane_columns(
-                    kps[j], nu, int(offsets[kps[j]])))
-                pblocks.append((self._plane_functions(units), (rc, blocks[:, kps], wk),
-                                cols_k, len(kps)))
-        planes_b = []
-        for loc_p, args_p, cols_p, count in pblocks:
-            block = self._mapped_block(loc_p, args_p, g.numel(), cols_p, count)
-            g = ca.vertcat(g, block[0])
-            planes_b.append(block)
+        loc_c = self._clearance_functions(which) if self.n_clearance else None
+        clear = None if loc_c is None else self._mapped_block(loc_c, (rc, blocks), n_base,
+                                                              self._columns)
+        if clear is not None:
+            g = ca.vertcat(g, clear[0])
+        loc_p = self._plane_functions(planes) if nw else None
+        plane_cols = partial(self._plane_columns, nw=nw)
+        plane = None if not nw else self._mapped_block(loc_p, (rc, blocks, w), g.numel(),
+                                                       plane_cols)
+        if plane is not None:
+            g = ca.vertcat(g, plane[0])
         rho_sx = ca.SX.sym("rho", nr)
         size_sx = self._size(rho_sx)
         f0 = self.task.objective.size * size_sx / self.length_m
@@ -728,7 +657,7 @@ class Loop2Problem:
         h0, gh0, hh0 = head(x[:nr])
         f = fk + h0
         grad = ca.densify(ca.vertcat(gh0 + ca.sum2(grad_k[:nr, :]), ca.sum2(grad_k[nr:nrc, :]),
-                                     ca.vec(grad_k[nrc:, :]), ca.DM.zeros(nx_all - self.nx)))
+                                     ca.vec(grad_k[nrc:, :]), ca.DM.zeros(m * nw)))
         grad_f = ca.Function("nlp_grad_f", [x_all, p], [f, grad], ["x", "p"],
                              ["f", "grad_f_x"])
 
@@ -741,7 +670,7 @@ class Loop2Problem:
         cols = [self._columns(k)[jc] for k in range(m)] + [lc]
         values = ca.vertcat(_nonzeros(jac_k), ca.DM(lin.nonzeros()))
         g_all = constraints(g_k)
-        for block in clears + planes_b:
+        for block in (clear, plane):
             if block is not None:
                 values = ca.vertcat(values, block[1])
                 rows, cols = rows + [block[2]], cols + [block[3]]
@@ -768,30 +697,32 @@ class Loop2Problem:
             rows = [self._columns(k)[hr] for k in range(m)] + [h0r]
             cols = [self._columns(k)[hc] for k in range(m)] + [h0c]
             values = ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0))
-            row0 = n_base
-            for (loc_p, args_p, cols_p, count), block in zip(cblocks + pblocks,
-                                                             clears + planes_b):
-                size = block[0].numel()
-                hv, hcr, hcc = self._mapped_hessian(loc_p, args_p, lam_g[row0:row0 + size],
-                                                    cols_p, count)
+            n_clear = 0 if clear is None else clear[0].numel()
+            if clear is not None:
+                hv, hcr, hcc = self._mapped_hessian(
+                    loc_c, (rc, blocks), lam_g[n_base:n_base + n_clear], self._columns)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
-                row0 += size
+            if plane is not None:
+                hv, hcr, hcc = self._mapped_hessian(loc_p, (rc, blocks, w),
+                                                    lam_g[n_base + n_clear:], plane_cols)
+                values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
             hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), nx_all,
                             nx_all)
             opts["hess_lag"] = ca.Function("nlp_hess_l", [x_all, p, lam_f, lam_g], [hess],
                                            ["x", "p", "lam_f", "lam_g"],
                                            ["triu_hess_gamma_x_x"])
         half = self.half_range
-        n_rows = g.numel() - n_base  # clearance and plane rows
+        nc = 0 if loc_c is None else loc_c["g"].numel_out(0)
+        nc += sum(pl.unit_rows(self.plane_units[j]) for j in planes)
         plane = [] if self.plane is None else [self.plane.rhs / self.length_m]
         lbg = np.concatenate([np.zeros(m * neq),
                               np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),
                               np.full(m, self.mu_min), np.full(n * (m - 1), -BRANCH_STEP),
-                              np.tile(-half, m), plane, np.zeros(n_rows)])
+                              np.tile(-half, m), plane, np.zeros(m * nc)])
         ubg = np.concatenate([np.zeros(m * neq), np.full(2 * m, np.inf),
                               np.full(n * (m - 1), BRANCH_STEP), np.tile(half, m), plane,
-                              np.full(n_rows, np.inf)])
-        assert lbg.size == g.numel() == m * (neq + 2) + n_rows + n_lin
+                              np.full(m * nc, np.inf)])
+        assert lbg.size == g.numel() == m * (neq + 2 + nc) + n_lin
         spec = {"x": x_all, "p": p, "f": f, "g": g}
         name = f"loop2_{self.structure.name}" + ("" if which is None else "_rows")
         solver = ca.nlpsol(name, "ipopt", spec, opts)

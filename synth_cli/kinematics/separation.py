@@ -70,19 +70,8 @@ def plane_rows(ends, units, radii, safety: float, w) -> ca.SX:
     return ca.vertcat(*rows)
 
 
-def layout(per_keypoint, nx: int) -> tuple[np.ndarray, list[tuple[tuple, list[int]]]]:
-    """Sets per keypoint (planes only at some keypoints: per_keypoint[k] the units, indices,
-    with a plane at keypoint k): (offsets (M + 1,): keypoint k's plane variables are
-    x[offsets[k]:offsets[k + 1]] of the NLP's x (nx variables, then the planes',
-    keypoint-major), groups: (set, keypoints) per distinct non-empty set, in order of its
-    first keypoint)."""
-    sizes = [VARIABLES * len(u) for u in per_keypoint]
-    offsets = nx + np.concatenate([[0], np.cumsum(sizes)]).astype(int)
-    groups: dict[tuple, list[int]] = {}
-    for k, units in enumerate(per_keypoint):
-        if units:
-            groups.setdefault(tuple(units), []).append(k)
-    return offsets, list(groups.items())
+def unit_rows(unit) -> int:
+    return 5 if unit[0] == "self" else 11
 
 
 def _box_closest(a, b, ob) -> tuple[np.ndarray, np.ndarray]:

@@ -49,6 +49,36 @@ def test_screening_discards_colliding_starts():
     assert min(worst) < safety  # the check can fail: unscreened samples collide
 
 
+def test_pruned_sampling_gives_the_same_starts(monkeypatch):
+    """starts.PRUNE (samples that fail the first keypoint are not carried along the others):
+    the same screened starts bit for bit as without, and as many samples drawn, with thick
+    links (collisions at the first keypoint are common) and without bodies; samples were
+    pruned (IK failures, collisions)."""
+    from synth_cli.kinematics import starts as S
+    pruned = []
+    real_batch = S._batch
+
+    def batch(problem, kin, rng, count, prune=False):
+        out = real_batch(problem, kin, rng, count, prune)
+        pruned.append(int(np.isinf(out[5][:, 1:]).any(axis=1).sum()) if prune else 0)
+        return out
+
+    monkeypatch.setattr(S, "_batch", batch)
+    for self_collision in (True, False):
+        _, problem, kin = _planar(self_collision=self_collision, radius=0.08)
+        got = {}
+        for prune in (False, True):
+            monkeypatch.setattr(S, "PRUNE", prune)
+            got[prune] = generate_starts(problem, kin, np.random.default_rng(4), 16)
+        (a, drawn_a), (b, drawn_b) = got[False], got[True]
+        assert drawn_a == drawn_b and len(a) == len(b) and a
+        for x, y in zip(a, b):
+            for name in ("rho", "centre", "q", "qd", "qdd"):
+                assert np.array_equal(getattr(x, name), getattr(y, name)), name
+            assert (x.sign, x.screened, x.violation) == (y.sign, y.screened, y.violation)
+    assert sum(pruned) > 0
+
+
 def test_active_set_results_satisfy_every_clearance_row():
     """A converged run's x satisfies every clearance row of the full NLP; where the NLP
     without rows ends in a collision, more steps follow (from the start: another local

@@ -9,6 +9,10 @@ come closer than the safety distance at a keypoint (self-collision, obstacles, f
 installation space; exact distances from `synth_cli.bodies`) is not screened. For 2T1R the
 sampled rho is projected onto the tool-height row (kinematics/plane.py), so every start has
 its tool point on the task plane.
+Samples whose inverse kinematics fails at the first keypoint, or whose bodies collide there
+(most rejected samples: docs/performance.md "Issue 12: the on/off ratio again"), are not
+carried along the other keypoints (PRUNE; not with fallback starts, which rank unscreened
+samples); the screened starts are the same bit for bit.
 """
 
 from __future__ import annotations
@@ -23,6 +27,9 @@ from .ik import BatchKinematics, newton, rates
 from .nlp import BRANCH_STEP, Loop2Problem
 
 ROUNDS = 3
+# samples that fail the first keypoint (inverse kinematics, or a collision) are not carried
+# along the others (`_batch`); the screened starts are the same bit for bit
+PRUNE = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,32 +65,58 @@ def _wrap(problem: Loop2Problem, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return q - shift[:, None, :], mid - shift
 
 
-def _batch(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator, count: int):
+def _batch(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator, count: int,
+           prune: bool = False):
+    """`count` sampled starts carried along the keypoints. `prune`: samples that cannot be
+    screened after the first keypoint (its inverse kinematics failed, or their bodies collide
+    there) are not carried on; they come back with an infinite IK error at the later keypoints
+    (so not screened, and no fallback). The others get bit for bit what they get unpruned:
+    every sample's Newton steps, rates and clearances are its own."""
     kp, m, n = problem.kp, problem.m, problem.n
     rho, q = _sample(problem, rng, count)
     qs, qds, qdds, errs, dets, mus = [], [], [], [], [], []
     qd = qdd = None
+    keep = np.arange(count)
     for k in range(m):
-        pd = np.tile(kp.position_m[k], (count, 1))
-        rd = np.tile(kp.rotation[k], (count, 1, 1))
+        size = keep.size
+        pd = np.tile(kp.position_m[k], (size, 1))
+        rd = np.tile(kp.rotation[k], (size, 1, 1))
         if k:
             dt = kp.t_s[k] - kp.t_s[k - 1]
             q = q + qd * dt + 0.5 * qdd * dt**2
-        q, err = newton(problem, kin, q, rho, pd, rd, 40 if k == 0 else 8, tol=1e-12)
+        q, err = newton(problem, kin, q, rho[keep], pd, rd, 40 if k == 0 else 8, tol=1e-12)
         with np.errstate(all="ignore"):
-            qd, qdd, js = rates(problem, kin, q, rho, np.tile(kp.twist[k], (count, 1)),
-                                np.tile(kp.twist_rate[k], (count, 1)))
+            qd, qdd, js = rates(problem, kin, q, rho[keep], np.tile(kp.twist[k], (size, 1)),
+                                np.tile(kp.twist_rate[k], (size, 1)))
             det = np.linalg.det(js)
             mu = np.abs(det) / np.maximum((js**2).sum(axis=(1, 2)) / n, 1e-300) ** (n / 2)
         bad = ~np.isfinite(qd).all(axis=1) | ~np.isfinite(qdd).all(axis=1)
         qd, qdd = np.where(bad[:, None], 0.0, qd), np.where(bad[:, None], 0.0, qdd)
         err = np.where(bad, np.inf, err)
+        if k == 0 and prune:
+            alive = err <= 1e-8
+            if alive.any() and problem.checks_clearance:
+                alive[alive] = _collision(problem, rho[alive], q[alive][:, None]) == 0
+            first = (q, qd, qdd, err, det, mu)
+            keep = np.flatnonzero(alive)
+            q, qd, qdd, err, det, mu = (v[keep] for v in first)
         qs.append(q)
         qds.append(qd)
         qdds.append(qdd)
         errs.append(err)
         dets.append(det)
         mus.append(mu)
+        if not keep.size:
+            break
+    if keep.size < count:  # pruned: every sample's first keypoint, the kept ones' others
+        for rows, v0, fill in zip((qs, qds, qdds, errs, dets, mus), first,
+                                  (None, None, None, np.inf, None, None)):
+            out = np.repeat(v0[:, None], m, axis=1)
+            if fill is not None:
+                out[:, 1:] = fill
+            if keep.size and m > 1:
+                out[keep, 1:] = np.stack(rows[1:], axis=1)
+            rows[:] = [out[:, j] for j in range(m)]
     q_all, centre = _wrap(problem, np.stack(qs, axis=1))
     qd_all, qdd_all = np.stack(qds, axis=1), np.stack(qdds, axis=1)
     err, det, mu = np.stack(errs, 1), np.stack(dets, 1), np.stack(mus, 1)
@@ -133,14 +166,22 @@ def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.
     rounds until 2 x count starts pass (or ROUNDS are done); the `count` with the smallest soft
     violation are used. When none passes, the `fallback` least-violating, unscreened."""
     batch = max(32, 8 * count)
+    prune = PRUNE and not fallback  # the fallback ranks unscreened starts by their violation
     good: list[Start] = []
     spare: list[Start] = []
     drawn = 0
     for _ in range(ROUNDS):
-        rho, centre, q, qd, qdd, err, det, mu = _batch(problem, kin, rng, batch)
+        rho, centre, q, qd, qdd, err, det, mu = _batch(problem, kin, rng, batch, prune)
         drawn += batch
         hard, soft, sign = _violation(problem, q, qd, qdd, err, det, mu)
-        hard = hard + 10 * _collision(problem, rho, q)
+        if prune:  # only whether a start collides matters: its sum only for the fallback
+            ok = hard == 0
+            collision = np.zeros(batch)
+            if ok.any():
+                collision[ok] = _collision(problem, rho[ok], q[ok])
+        else:
+            collision = _collision(problem, rho, q)
+        hard = hard + 10 * collision
         if problem.plane is not None:  # the plane out of reach inside the bounds
             off = problem.plane.violation(rho)
             hard = hard + np.where(off > 1e-9, off, 0.0)

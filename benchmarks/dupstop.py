@@ -4,17 +4,20 @@
         --task tasks/handling_3t3r.yaml --limit 40 --json /tmp/dup_record.json
     ... benchmarks/dupstop.py ab --task tasks/handling_3t3r.yaml --limit 40 --json /tmp/ab.json
 
-`record`: every structure (benchmarks/loop2.py's selection) through `synthesize` with the rule
-off and every IPOPT iterate observed: per start and IPOPT step the NLP's known optima (earlier
-starts' optima of the same row set) and per iteration the iterate's scaled design distance to
-each, its relative objective gap and its constraint violation. Then rules (tolerances x
-consecutive iterations) are replayed on the record: a rule firing on a start whose final
-optimum is the optimum it fired at (objective within multistart.DISTINCT, design within
-1e-3) is a hit (iterations saved: those after it, of that step and the later ones), any other
-firing is a false stop.
+`record`: every structure (benchmarks/loop2.py's selection; `--structure` picks some, with the
+generators they have in the whole selection) through `synthesize` with the rule off and
+every IPOPT iterate observed: per start and IPOPT step the known optima the step's NLP covers
+(dupstop.covers) and per iteration the iterate's constraint violation and, per optimum, its
+scaled design distance, its signature distance and its relative objective gap. Then the
+rules of RULES (tolerances x consecutive iterations) are replayed on the record: a rule
+firing on a start whose final optimum has the objective of the optimum it fired at (within
+multistart.DISTINCT: a copy) is a hit (iterations saved: those after it, of that step and
+the later ones), any other firing a false stop. `replay --json F` replays a record again.
 
-`ab`: each structure solved with the rule off and on, interleaved (the order alternates), the
-same generator state: candidates' objectives, statuses, IPOPT iterations, CPU
+`ab`: per structure three variants in turn (the order rotates), the same generator state,
+NLPs built anew for each (untimed): "off" (no callback), "idle" (callback and the rule's
+checks at every iteration, never firing: the overhead; its IPOPT runs must be those of
+"off"), "on": candidates' objectives, statuses, IPOPT iterations, CPU of the starts
 (`time.process_time`).
 """
 
@@ -36,8 +39,9 @@ from synth_cli.kinematics import dupstop, multistart, problems, synthesize  # no
 from synth_cli.task import build_trajectory, load_task  # noqa: E402
 
 # replayed rules: design, signature, objective, violation tolerances, consecutive iterations
-RULES = [r for r in itertools.product((0, 1e-3, 1e-2, 3e-2, 1e-1), (0, 1e-3, 1e-2, 3e-2, 1e-1),
-                                      (1e-5, 1e-4, 1e-3), (1e-6, 1e-4, 1e-2), (1, 2, 3))
+RULES = [r for r in itertools.product((0, 1e-2, 3e-2, 1e-1), (0, 3e-2, 1e-1, 2e-1, 3e-1),
+                                      (1e-4, 1e-3, 3e-3, 1e-2), (1e-4, 1e-2, 1e-1, 1.0),
+                                      (1, 2))
          if r[0] or r[1]]
 
 
@@ -106,8 +110,10 @@ def _final_match(row, j, i) -> bool:
 
 def replay(rows, tol_d, tol_s, tol_f, tol_v, consec):
     """-> hits, false stops (list), iterations saved, iterations of all starts, CPU saved
-    (estimate: the start's CPU times the fraction of its iterations saved)."""
+    (estimate: the start's CPU times the fraction of its iterations saved), CPU of all
+    starts, and per hit that would have ended at a lower copy its relative difference."""
     hits, false, saved, total, cpu_saved, cpu_total = 0, [], 0, 0, 0.0, 0.0
+    better = []  # hits that would have ended at a slightly lower copy: relative difference
     for row in rows:
         for j, s in enumerate(row["starts"]):
             total += s["iterations"]
@@ -127,6 +133,9 @@ def replay(rows, tol_d, tol_s, tol_f, tol_v, consec):
                         if _final_match(row, j, fired):
                             hits += 1
                             saved += left
+                            lower = row["starts"][fired]["objective"] - s["objective"]
+                            if lower > 1e-12 * (1 + abs(s["objective"])):  # a better copy
+                                better.append(lower / abs(row["starts"][fired]["objective"]))
                             cpu_saved += s["cpu_s"] * left / max(s["iterations"], 1)
                         else:
                             false.append((row["structure"], j, fired, s["status"],
@@ -136,7 +145,7 @@ def replay(rows, tol_d, tol_s, tol_f, tol_v, consec):
                     done += max(len(st["its"]) - 1, 0)
                     continue
                 break
-    return hits, false, saved, total, cpu_saved, cpu_total
+    return hits, false, saved, total, cpu_saved, cpu_total, better
 
 
 def duplicates(rows):
@@ -152,36 +161,58 @@ def duplicates(rows):
     return out
 
 
+VARIANTS = ("off", "idle", "on")
+
+
 def ab(task_path: Path, limit: int | None, pipeline_seeds: bool, only=()) -> list[dict]:
+    """Per structure the variants in turn (rotated): "off" (DUP_STOP off: no callback), "idle"
+    (the callback and the rule's checks at every iteration, tolerances that never fire: its
+    overhead), "on". NLPs built anew for each (not timed); CPU of the IPOPT starts."""
     task = load_task(task_path)
     traj = build_trajectory(task)
     rows = []
-    before = dupstop.DUP_STOP
+    keep = dupstop.DUP_STOP, dupstop.TOL_DESIGN, dupstop.TOL_SIGNATURE
+    real = multistart.solve_start
+    cpu = [0.0]
+
+    def timed(*args, **kw):
+        t0 = time.process_time()
+        try:
+            return real(*args, **kw)
+        finally:
+            cpu[0] += time.process_time() - t0
+    multistart.solve_start = timed
     try:
         for i, structure in enumerate(structures_for(task.dof, limit)):
             if only and structure.name not in only:
                 continue
             out = {}
-            for on in ((False, True) if i % 2 else (True, False)):
-                dupstop.DUP_STOP = True  # the callbacks are attached when the NLP is built
+            k = len(rows) % 3
+            for variant in VARIANTS[k:] + VARIANTS[:k]:
+                dupstop.DUP_STOP = variant != "off"
+                dupstop.TOL_DESIGN, dupstop.TOL_SIGNATURE = \
+                    (-1.0, -1.0) if variant == "idle" else keep[1:]
                 problems.clear()
-                dupstop.DUP_STOP = on
-                t0 = time.process_time()
+                cpu[0] = 0.0
                 res = synthesize(structure, task, _rng(task, structure, i, pipeline_seeds),
                                  trajectory=traj)
-                out[on] = {"cpu_s": time.process_time() - t0, "feasible": res.feasible,
-                           "candidates": [c.objectives.total for c in res.candidates],
-                           "iterations": sum(s.iterations for s in res.starts),
-                           "statuses": [s.status.value for s in res.starts]}
-            same = out[True]["candidates"] == out[False]["candidates"]
-            rows.append({"structure": structure.name, "off": out[False], "on": out[True]})
-            print(f"  {structure.name:<14} off {out[False]['cpu_s']:6.2f} s "
-                  f"{out[False]['iterations']:5d} it | on {out[True]['cpu_s']:6.2f} s "
-                  f"{out[True]['iterations']:5d} it, dup "
-                  f"{out[True]['statuses'].count('Duplicate_Of_Earlier_Optimum')} "
-                  f"{'same' if same else 'CHANGED'}", flush=True)
+                out[variant] = {"cpu_s": cpu[0], "feasible": res.feasible,
+                                "candidates": [c.objectives.total for c in res.candidates],
+                                "iterations": sum(s.iterations for s in res.starts),
+                                "starts": [(s.status.value, s.iterations) for s in res.starts]}
+            rows.append({"structure": structure.name, **out})
+            off, idle, on = (out[v] for v in VARIANTS)
+            print(f"  {structure.name:<14} off {off['cpu_s']:6.2f} s {off['iterations']:5d} it"
+                  f" | idle {idle['cpu_s']:6.2f} s"
+                  f"{'' if idle['starts'] == off['starts'] else ' DIFFERENT'}"
+                  f" | on {on['cpu_s']:6.2f} s {on['iterations']:5d} it, "
+                  f"{sum(s[0] == 'Duplicate_Of_Earlier_Optimum' for s in on['starts'])} dup, "
+                  f"{'same' if on['candidates'] == off['candidates'] else 'CHANGED'}",
+                  flush=True)
     finally:
-        dupstop.DUP_STOP = before
+        multistart.solve_start = real
+        dupstop.DUP_STOP, dupstop.TOL_DESIGN, dupstop.TOL_SIGNATURE = keep
+        problems.clear()
     return rows
 
 
@@ -197,12 +228,13 @@ def main():
     args = parser.parse_args()
     if args.mode == "ab":
         rows = ab(Path(args.task), args.limit, args.pipeline_seeds, args.structure)
-        off = sum(r["off"]["cpu_s"] for r in rows)
-        on = sum(r["on"]["cpu_s"] for r in rows)
-        print(f"CPU off {off:.1f} s, on {on:.1f} s; iterations "
-              f"{sum(r['off']['iterations'] for r in rows)} -> "
-              f"{sum(r['on']['iterations'] for r in rows)}; candidates changed in "
-              f"{sum(r['off']['candidates'] != r['on']['candidates'] for r in rows)}")
+        total = {v: sum(r[v]["cpu_s"] for r in rows) for v in VARIANTS}
+        its = {v: sum(r[v]["iterations"] for r in rows) for v in VARIANTS}
+        print(f"IPOPT CPU off {total['off']:.1f} s, idle {total['idle']:.1f} s, on "
+              f"{total['on']:.1f} s; iterations {its['off']} / {its['idle']} / {its['on']}; "
+              f"candidates changed in "
+              f"{sum(r['off']['candidates'] != r['on']['candidates'] for r in rows)}, statuses "
+              f"in {sum(r['off']['feasible'] != r['on']['feasible'] for r in rows)}")
     else:
         rows = json.loads(args.json.read_text()) if args.mode == "replay" else \
             record(Path(args.task), args.limit, args.pipeline_seeds, args.structure)
@@ -211,10 +243,12 @@ def main():
               f"{sum(d[4] for d in dups):.1f} s CPU; their optimum a target of the same NLP: "
               f"{sum(d[5] for d in dups)}")
         for tol_d, tol_s, tol_f, tol_v, consec in RULES:
-            hits, false, saved, total, cs, ct = replay(rows, tol_d, tol_s, tol_f, tol_v, consec)
+            hits, false, saved, total, cs, ct, better = replay(rows, tol_d, tol_s, tol_f,
+                                                               tol_v, consec)
             print(f"  d {tol_d:.0e} s {tol_s:.0e} f {tol_f:.0e} v {tol_v:.0e} x{consec}: "
                   f"hits {hits}, false {len(false)}, iterations saved {saved} of {total}, "
-                  f"CPU ~{cs:.1f} of {ct:.1f} s" + (f"  FALSE {false[:3]}" if false else ""))
+                  f"CPU ~{cs:.1f} of {ct:.1f} s, {len(better)} at a lower copy (max "
+                  f"{max(better, default=0):.1e})" + (f"  FALSE {false[:3]}" if false else ""))
     if args.json and args.mode != "replay":
         args.json.write_text(json.dumps(rows))
 

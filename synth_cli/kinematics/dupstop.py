@@ -37,9 +37,9 @@ import numpy as np
 
 DUP_STOP = False
 TOL_DESIGN = 3e-2  # max |design - optimum's| / bound width
-TOL_SIGNATURE = 3e-2  # max ||qd| - |qd*|| / v_ref, ||tau| - |tau*|| / t_ref at the keypoints
-TOL_OBJECTIVE = 1e-3  # |f - f*| <= TOL_OBJECTIVE * (1 + |f*|)
-TOL_VIOLATION = 1e-2  # max constraint violation of the iterate (the NLP's rows)
+TOL_SIGNATURE = 0.1  # max ||qd| - |qd*|| / v_ref, ||tau| - |tau*|| / t_ref at the keypoints
+TOL_OBJECTIVE = 1e-5  # |f - f*| <= TOL_OBJECTIVE * (1 + |f*|)
+TOL_VIOLATION = 1e-4  # max constraint violation of the iterate (the NLP's rows)
 CONSECUTIVE = 1
 # instrumentation (benchmarks): called as OBSERVER(watch, x, f, g) at every iteration of every
 # watched solve; the callbacks are attached while it is set at build time as well
@@ -128,10 +128,15 @@ class Watch:
         if not (self.stop and self.targets):
             return False
         hit = None
-        if self.violation(g) <= TOL_VIOLATION:
-            for t, (d, s, gap) in zip(self.targets, self.distances(x, f)):
-                if min(d / TOL_DESIGN, s / TOL_SIGNATURE) <= 1 and gap <= TOL_OBJECTIVE:
-                    hit = t
+        # the objective first (a scalar: most iterations end here), then the rest
+        near = [k for k, t in enumerate(self.targets)
+                if abs(f - t.objective) <= TOL_OBJECTIVE * (1 + abs(t.objective))]
+        if near and self.violation(g) <= TOL_VIOLATION:
+            nd, sig = self.scale.size, np.abs(x[self.sig])
+            for k in near:
+                if np.max(np.abs(x[:nd] - self._design[k]) / self.scale) <= TOL_DESIGN or \
+                        np.max(np.abs(sig - self._sig[k]), initial=0.0) <= TOL_SIGNATURE:
+                    hit = self.targets[k]
                     break
         self._run = self._run + 1 if hit is not None else 0
         if self._run >= CONSECUTIVE:
@@ -168,13 +173,21 @@ class _Iterates(ca.Callback):
             return ca.Sparsity.dense(self.ng)
         return ca.Sparsity(0, 0)  # multipliers: not read
 
-    def eval(self, arg):
+    def has_eval_buffer(self):
+        return True
+
+    def eval_buffer(self, arg, res):
+        """The inputs as raw buffers (valid during the call; a DM-to-numpy conversion of x
+        and g cost ~0.4 ms per iteration, more than a SCARA structure's iteration saved)."""
         watch = getattr(_local, "watch", None)
-        if watch is None:
-            return [0]
-        x = np.asarray(arg[0]).ravel()
-        g = np.asarray(arg[2]).ravel()
-        return [1 if watch(x, float(arg[1]), g) else 0]
+        stop = False
+        if watch is not None:
+            x = np.frombuffer(arg[0], dtype=np.float64)
+            f = float(np.frombuffer(arg[1], dtype=np.float64)[0])
+            g = np.frombuffer(arg[2], dtype=np.float64)
+            stop = watch(x, f, g)
+        np.frombuffer(res[0], dtype=np.float64)[0] = 1.0 if stop else 0.0
+        return 0
 
 
 _callbacks: dict[tuple[int, int], _Iterates] = {}

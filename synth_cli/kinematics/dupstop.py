@@ -57,7 +57,7 @@ class Optimum:
 def nlp_key(p: np.ndarray, rows) -> tuple:
     """The NLP of one IPOPT solve: its links (the parameters p but the det J sign p[0]: a
     copy with one joint axis reversed has the other sign) and its clearance rows (`rows`:
-    "full", or bool per row of a keypoint; bytes: per keypoint, compared as they are)."""
+    "full", or bool per row of a keypoint)."""
     return (np.asarray(p, float)[1:].tobytes(), rows)
 
 
@@ -71,8 +71,6 @@ def covers(step_key, optimum_key) -> bool:
         return False
     if isinstance(rows, str) or isinstance(rows_o, str):
         return rows == "full"
-    if isinstance(rows, bytes) or isinstance(rows_o, bytes):
-        return rows == rows_o
     return bool(np.all(rows_o <= rows))
 
 

@@ -43,7 +43,7 @@ import numpy as np
 
 from synth_cli.bodies import Environment
 from synth_cli.dof import TaskDoF
-from synth_cli.kinematics import NominalLinks, examples, synthesize
+from synth_cli.kinematics import NominalLinks, examples, problems, synthesize
 from synth_cli.task import build_trajectory, load_task
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -103,20 +103,24 @@ def without_bodies(task):
 
 
 def run_task(path: Path, limit: int | None, names: list[str] | None, rounds: int = 1,
-             bodies: str = "on"):
+             bodies: str = "on", fresh: bool = False):
     task = load_task(path)
     if bodies == "both":
-        on, off = run_both(task, limit, names)
+        on, off = run_both(task, limit, names, fresh)
         return {"on": on[0], "off": off[0]}, {"on": on[1], "off": off[1]}
     if bodies == "off":
         task = without_bodies(task)
     return run_one(task, limit, names, rounds)
 
 
-def run_both(task, limit, names):
+def run_both(task, limit, names, fresh: bool = False):
     """Every structure with the task's bodies and environment and without them, interleaved
     (on, off, on, off, ...) in one process, so both see the same machine; prints the
-    ratio of the medians."""
+    ratio of the medians. The "off" run of a structure takes over what the "on" run built
+    that does not depend on the bodies (`Loop2Problem.adopt`: the keypoint functions, their
+    compiled code, the batched kinematics), as the pipeline's rounds 2 and 3 do; `fresh`:
+    the in-process problem cache is cleared before every run, so each builds what it needs
+    (as a structure's first round does; the compiled-code cache on disk stays)."""
     runs = {"on": [], "off": []}
     free = without_bodies(task)
     traj = build_trajectory(task)
@@ -124,6 +128,8 @@ def run_both(task, limit, names):
         if names and structure.name not in names:
             continue
         for label, t in (("on", task), ("off", free)):
+            if fresh:
+                problems.clear()
             print(f" [{label}]", end="")
             runs[label].append(_one(structure, t, traj, i, 1))
     out = {}
@@ -212,13 +218,16 @@ def main():
                         help="on: the task as it is; off: self-collision off and no "
                         "environment; both: each structure on and off, interleaved, and the "
                         "on/off ratio of the median times")
+    parser.add_argument("--fresh-problems", action="store_true",
+                        help="with --bodies both: clear the in-process problem cache before "
+                        "every run (the off run does not take over the on run's build)")
     parser.add_argument("--json", type=Path, help="write the timings here")
     args = parser.parse_args()
     out = []
     for task in args.task or [str(ROOT / t) for t in TASKS]:
         print(f"== {task}", flush=True)
         summary, rows = run_task(Path(task), args.limit, args.structure, args.rounds,
-                                 args.bodies)
+                                 args.bodies, args.fresh_problems)
         out.append({"summary": summary, "rows": rows})
     if args.json:
         args.json.write_text(json.dumps(out, indent=1))

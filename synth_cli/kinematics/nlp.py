@@ -1,7 +1,9 @@
 """The loop-2 NLP of one structure and task: built once in SX, solved from many starts.
 
 Decision variables: rho (link parameters and base placement), and at each of the M keypoints
-q, qd / v_ref, qdd / a_ref (lifted velocities and accelerations). Constraints per keypoint:
+q, qd / v_ref, qdd / a_ref (lifted velocities and accelerations) and, for the DoFs in
+LIFTED_TORQUES (by default all), tau / t_ref (the model torques, with a row tau = invdyn per
+keypoint; otherwise the objective takes invdyn directly). Constraints per keypoint:
 pose (position rows / L, orientation as tan(theta/2) u), J qd = xd, J qdd + Jd qd = xdd, the
 orientation error below 120 degrees, the conditioning bound mu >= mu_min with
 mu = sign det(Js) / (|Js|_F^2 / n)^(n/2) (Js: task rows, translational rows / L; sign fixed per
@@ -58,6 +60,14 @@ SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper k
 COLD_IPOPT = {"ipopt.mu_init": 1e-3}
 # IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations)
 WARM_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
+# The task DoFs whose NLP has the model torques as decision variables, with an equality row
+# tau = invdyn(q, qd, qdd) per keypoint (the objective: sum tau^2 of the variables); for the
+# others no torque variables or rows, the objective takes invdyn directly (docs/performance.md
+# "Issue 15: a smaller loop-2 NLP": n fewer variables and rows per keypoint, cheaper IPOPT
+# iterations, but other iterates and, for 3T3R, often other local optima). Read when a problem
+# is built (`Loop2Problem.lifted`); the keypoint functions of the two variants differ, hence
+# their compiled-code cache keys.
+LIFTED_TORQUES = frozenset(TaskDoF)
 
 
 def mu_bound(kappa: float, n: int) -> float:
@@ -108,6 +118,8 @@ class Loop2Problem:
         self.chain = structure.chain(base=base)
         self.n = self.chain.n
         self.dof: TaskDoF = task.dof
+        self.lifted = task.dof in LIFTED_TORQUES
+        self.nb = (4 if self.lifted else 3) * self.n  # a keypoint's block: q, qd, qdd(, tau)
         self.rows = list(task.dof.indices)
         self.n_trans = task.dof.n_translations
         if len(self.rows) != self.n:
@@ -198,7 +210,7 @@ class Loop2Problem:
     # -- NLP -----------------------------------------------------------------------------
     # The NLP is a sum over keypoints: every nonlinear constraint and objective term of a
     # keypoint depends only on rho, the window centres c and that keypoint's block (q, qd,
-    # qdd, tau). Its functions are built once for a generic keypoint (the keypoint's pose and
+    # qdd(, tau)). Its functions are built once for a generic keypoint (the keypoint's pose and
     # twist are inputs), mapped over the M keypoints and their derivatives scattered into the
     # NLP's sparse Jacobian and Hessian. IPOPT gets these as grad_f, jac_g and hess_lag: the
     # same derivatives as CasADi's own SX NLP (which colours the whole Hessian symbolically:
@@ -272,7 +284,7 @@ class Loop2Problem:
         objective part and gradient, the triangle of the Lagrangian's Hessian (extra inputs
         lam, sigma), and the reported terms (model tau^2, qd^2, condition index)."""
         n, nr = self.n, self.chain.n_rho
-        rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
+        rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", self.nb)
         data, sign, links = ca.SX.sym("data", 24), ca.SX.sym("sign"), ca.SX.sym("links", 2 * n)
         task = ca.SX.sym("task", TaskInputs.size(n))
         # entries that are zero for this task stay constant zeros: the functions keep the
@@ -283,19 +295,22 @@ class Loop2Problem:
                                         enumerate(self.task_inputs)]), n)
         rho, centre = rc[:nr], rc[nr:]
         q, qd = blk[:n], tk.v_ref * blk[n:2 * n]
-        qdd, tau = tk.a_ref * blk[2 * n:3 * n], tk.t_ref * blk[3 * n:]
+        qdd = tk.a_ref * blk[2 * n:3 * n]
         kp = (data[:3], ca.reshape(data[3:12], 3, 3), data[12:18], data[18:24])
         e, ori, mu, tau_model, ci = self._keypoint_terms(q, qd, qdd, rho, sign, kp,
                                                          self._delta(rho, centre, links, tk), tk)
-        # lifted torques: the Hessian of sum tau^2 through tau(q, ...) is twice as large
-        g = ca.vertcat(e, (tau - tau_model) / tk.t_ref, ori, mu)
+        # lifted torques (`LIFTED_TORQUES`): the variables tau with the row tau = invdyn
+        if self.lifted:
+            g = ca.vertcat(e, (tk.t_ref * blk[3 * n:] - tau_model) / tk.t_ref, ori, mu)
+        else:
+            g = ca.vertcat(e, ori, mu)
         # a zero weight drops its term exactly (the condition index is infinite where det J = 0)
         # a term with a zero weight is left out (so the functions depend on which weights are
         # zero: the Hessian's sparsity, hence IPOPT's path, stays as with constant weights);
         # the same operations as with the weights as constants: the same values bit for bit
         w = self.task.objective
         f = ca.SX(0)
-        if w.effort:
+        if w.effort and self.lifted:
             f += tk.w_effort * ca.sumsqr(blk[3 * n:]) / tk.mn
         if w.joint_velocity:
             f += tk.w_velocity * ca.sumsqr(qd) / tk.mn
@@ -304,7 +319,13 @@ class Loop2Problem:
         z = ca.vertcat(rc, blk)
         lam, sigma = ca.SX.sym("lam", g.numel()), ca.SX.sym("sigma")
         ins = [rc, blk, data, sign, links, task]
-        hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), z)[0])
+        if self.lifted or not w.effort:
+            hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), z)[0])
+        else:  # f without the effort term here
+            c = tk.w_effort / (tk.mn * tk.t_ref**2)
+            hess = ca.triu(_hessian_with_squares(z, sigma * f + ca.dot(lam, g), tau_model,
+                                                 c * sigma))
+            f = c * ca.sumsqr(tau_model) + f
         return {"g": ca.Function("kp_g", ins, [g]),
                 "jac": ca.Function("kp_jac", ins, [g, ca.jacobian(g, z)]),
                 "f": ca.Function("kp_f", ins, [f, ca.gradient(f, z)]),
@@ -320,7 +341,7 @@ class Loop2Problem:
     def _clearance_sx(self):
         """(rc, block, g_c, thresholds): every clearance row of a keypoint (SX)."""
         n, nr = self.n, self.chain.n_rho
-        rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", 4 * n)
+        rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", self.nb)
         frames, t_ee = self.model.fk(blk[:n], rc[:nr])
         labels: list = []
         g, thr = clearance_rows(self.bodies, self.environment, frames, t_ee,
@@ -392,7 +413,7 @@ class Loop2Problem:
         nrc = self.chain.n_rho + self.n
         x = ca.MX.sym("x", self.nx)
         g = loc["g"].map(self.m, [True, False], [False])(
-            x[:nrc], ca.reshape(x[nrc:], 4 * self.n, self.m))
+            x[:nrc], ca.reshape(x[nrc:], self.nb, self.m))
         return ca.Function("clearance_values", [x], [ca.vec(g)])
 
     @property
@@ -464,11 +485,11 @@ class Loop2Problem:
 
     @property
     def nx(self) -> int:
-        return self.chain.n_rho + self.n + 4 * self.n * self.m
+        return self.chain.n_rho + self.n + self.nb * self.m
 
     def _columns(self, k: int) -> np.ndarray:
         """Indices in x of keypoint k's local variables z = [rho, c, block k]."""
-        nrc, b = self.chain.n_rho + self.n, 4 * self.n
+        nrc, b = self.chain.n_rho + self.n, self.nb
         return np.concatenate([np.arange(nrc), nrc + b * k + np.arange(b)])
 
     def _rows(self, k: int) -> np.ndarray:
@@ -572,14 +593,14 @@ class Loop2Problem:
             return np.zeros(0)
         nrc = self.chain.n_rho + self.n
         pts = np.asarray(self._capsule_points(x[:nrc], np.reshape(
-            x[nrc:self.nx], (self.m, 4 * self.n)).T)).T.reshape(self.m, 2, -1, 3)
+            x[nrc:self.nx], (self.m, self.nb)).T)).T.reshape(self.m, 2, -1, 3)
         units = [self.plane_units[j] for j in planes]
         return pl.plane_start(pts[:, 0], pts[:, 1], units, self.bodies.radii,
                               self.environment.safety_distance_m + NLP_MARGIN_M).ravel()
 
     @cached_property
     def _capsule_points(self) -> ca.Function:
-        """(rc, blocks (4n x M)) -> (6 nb x M): per keypoint every body's a, then every b."""
+        """(rc, blocks (nb x M)) -> (6 nb x M): per keypoint every body's a, then every b."""
         rc, blk, _, _ = self._clearance_sx
         ends = self._clearance_ends
         f = ca.Function("capsule_points", [rc, blk], [ca.vertcat(
@@ -622,7 +643,7 @@ class Loop2Problem:
         nx_all = self.nx + m * nw
         x_all, p = ca.MX.sym("x", nx_all), ca.MX.sym("p", 1 + 2 * n)
         x = x_all[:self.nx] if nw else x_all
-        rc, blocks = x[:nrc], ca.reshape(x[nrc:], 4 * n, m)
+        rc, blocks = x[:nrc], ca.reshape(x[nrc:], self.nb, m)
         w = ca.reshape(x_all[self.nx:], nw, m) if nw else None
         sign, links = p[0], p[1:]
         data = ca.DM(self.keypoint_data)
@@ -778,15 +799,15 @@ class Loop2Problem:
 
     # -- variable layout -----------------------------------------------------------------
     def split(self, x):
-        """x -> per keypoint lists of q, qd, qdd, tau (unscaled)."""
+        """x -> per keypoint lists of q, qd, qdd, tau (unscaled; tau None where not lifted)."""
         n, nr, t_ref = self.n, self.chain.n_rho, self.task.objective.effort_reference_nm
         qs, qds, qdds, taus = [], [], [], []
         for k in range(self.m):
-            o = nr + n + 4 * n * k
+            o = nr + n + self.nb * k
             qs.append(x[o:o + n])
             qds.append(self.v_ref * x[o + n:o + 2 * n])
             qdds.append(self.a_ref * x[o + 2 * n:o + 3 * n])
-            taus.append(t_ref * x[o + 3 * n:o + 4 * n])
+            taus.append(t_ref * x[o + 3 * n:o + 4 * n] if self.lifted else None)
         return qs, qds, qdds, taus
 
     @cached_property
@@ -806,23 +827,27 @@ class Loop2Problem:
 
     def pack(self, rho, centre, q, qd, qdd, links: NominalLinks) -> np.ndarray:
         """The NLP vector; the lifted torques are computed from the rest (with `links`)."""
-        tau = np.asarray(self._tau_map(q.T, qd.T, qdd.T, rho, centre, links.vector(self.n))).T
-        tau = np.where(np.isfinite(tau), tau, 0.0) / self.task.objective.effort_reference_nm
-        blocks = np.concatenate([q, qd / self.v_ref, qdd / self.a_ref, tau], axis=1)
+        parts = [q, qd / self.v_ref, qdd / self.a_ref]
+        if self.lifted:
+            tau = np.asarray(self._tau_map(q.T, qd.T, qdd.T, rho, centre,
+                                           links.vector(self.n))).T
+            parts.append(np.where(np.isfinite(tau), tau, 0.0)
+                         / self.task.objective.effort_reference_nm)
+        blocks = np.concatenate(parts, axis=1)
         return np.concatenate([rho, centre, blocks.ravel()])
 
     def unpack(self, x: np.ndarray):
         """x -> rho, window centres c, and q, qd, qdd at the keypoints."""
         n, nr = self.n, self.chain.n_rho
-        blocks = np.asarray(x[nr + n:]).reshape(self.m, 4 * n)
+        blocks = np.asarray(x[nr + n:]).reshape(self.m, self.nb)
         return (np.asarray(x[:nr]), np.asarray(x[nr:nr + n]), blocks[:, :n],
                 blocks[:, n:2 * n] * self.v_ref, blocks[:, 2 * n:3 * n] * self.a_ref)
 
     def x_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         wide = np.where(self.revolute, 3 * math.pi, 5.0)
         c_hi = np.where(self.revolute, math.pi, 2.0)
-        block_lo = np.concatenate([-wide, np.full(3 * self.n, -np.inf)])
-        block_hi = np.concatenate([wide, np.full(3 * self.n, np.inf)])
+        block_lo = np.concatenate([-wide, np.full(self.nb - self.n, -np.inf)])
+        block_hi = np.concatenate([wide, np.full(self.nb - self.n, np.inf)])
         return (np.concatenate([self.rho_lo, -c_hi, np.tile(block_lo, self.m)]),
                 np.concatenate([self.rho_hi, c_hi, np.tile(block_hi, self.m)]))
 
@@ -880,6 +905,18 @@ def determinant(a):
             new[cols] = acc
         minors = new
     return minors[tuple(range(n))]
+
+
+def _hessian_with_squares(z, lag, r, c):
+    """The Hessian in z of lag + c |r(z)|^2 (c not depending on z): lag's Hessian plus
+    2 c (J^T J + sum_i r_i H_i) with J = dr/dz, H_i = d^2 r_i / dz^2. The second part as the
+    Hessian of t . r with t a symbol replaced by 2 c r afterwards, so that r's second
+    derivatives are formed once, as for lam . g, not through the gradient of |r|^2 (CasADi's
+    `hessian` of lag + c |r|^2 itself: 57 % more instructions for the torques of a 6R chain)."""
+    t = ca.SX.sym("t", r.numel())
+    h = ca.substitute(ca.hessian(lag + ca.dot(t, r), z)[0], t, 2 * c * r)
+    jac = ca.jacobian(r, z)
+    return h + 2 * c * ca.mtimes(jac.T, jac)
 
 
 def _triplet(sp: ca.Sparsity) -> tuple[np.ndarray, np.ndarray]:

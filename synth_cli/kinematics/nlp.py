@@ -911,8 +911,9 @@ def _hessian_with_squares(z, lag, r, c):
     """The Hessian in z of lag + c |r(z)|^2 (c not depending on z): lag's Hessian plus
     2 c (J^T J + sum_i r_i H_i) with J = dr/dz, H_i = d^2 r_i / dz^2. The second part as the
     Hessian of t . r with t a symbol replaced by 2 c r afterwards, so that r's second
-    derivatives are formed once, as for lam . g, not through the gradient of |r|^2 (CasADi's
-    `hessian` of lag + c |r|^2 itself: 57 % more instructions for the torques of a 6R chain)."""
+    derivatives are formed once, as for lam . g, not through the gradient of |r|^2 (for the
+    torques of S6RPRRRP11's keypoint 74 092 SX instructions against 98 697 with CasADi's
+    `hessian` of lag + c |r|^2; the lifted NLP's Hessian: 63 001)."""
     t = ca.SX.sym("t", r.numel())
     h = ca.substitute(ca.hessian(lag + ca.dot(t, r), z)[0], t, 2 * c * r)
     jac = ca.jacobian(r, z)

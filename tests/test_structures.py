@@ -148,6 +148,19 @@ def test_record_and_get_structure():
         get_structure("S6RRRRRR999")
 
 
+@pytest.mark.parametrize("text", ["S9XYZ1", "S3RR1", "S5RRRRR1", "scara", "", "S4RRPPx1"])
+def test_a_text_that_is_no_name_is_rejected_without_enumerating(text, monkeypatch):
+    """`synth run --structures S9XYZ1` enumerated all three task DoFs (11-16 s) to say no."""
+    from synth_cli.structures import enumerate as enum
+
+    def boom(dof):
+        raise AssertionError(f"enumerated {dof} for {text!r}")
+
+    monkeypatch.setattr(enum, "_structures", boom)
+    with pytest.raises(ConfigError, match="unknown name"):
+        get_structure(text)
+
+
 def test_cli_json_and_errors(capsys):
     assert main(["structures", "2T1R", "--format", "json", "--merge-base-twins"]) == 0
     data = json.loads(capsys.readouterr().out)

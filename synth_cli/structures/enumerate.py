@@ -22,7 +22,7 @@ from ..errors import ConfigError
 from .dofcheck import DofStatus, check_templates
 from .equivalence import Signature, signatures
 from .kinematics import FREE, Spec
-from .naming import assign_names, committed_source, order_key
+from .naming import NAME, assign_names, committed_source, order_key
 from .record import Structure
 from .rules import candidates, rules_ok, sequences
 
@@ -157,9 +157,12 @@ def get_structure(name: str) -> Structure:
     """The enumerated structure of that name (any task); ConfigError for an unknown name."""
     text = str(name).strip()
     by_joints = {3: TaskDoF.PLANAR, 4: TaskDoF.SCHOENFLIES, 6: TaskDoF.GENERAL}
-    n = int(text[1]) if len(text) > 1 and text[1].isdigit() else None
-    for dof in ([by_joints[n]] if n in by_joints else list(TaskDoF)):
-        for s in _structures(dof):
+    # a text that is no structure name (naming.NAME) is rejected without enumerating
+    # structures (all three task DoFs took 11-16 s)
+    m = NAME.match(text)
+    n = int(m.group(1)) if m and int(m.group(1)) == len(m.group(2)) else None
+    if n in by_joints:
+        for s in _structures(by_joints[n]):
             if s.name == text:
                 return s
     raise ConfigError(f"structure {text!r}: unknown name; see `synth structures 2T1R|3T1R|3T3R`")

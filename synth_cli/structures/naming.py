@@ -33,6 +33,9 @@ _THETA = {0.0: 0, 1.0: 2}
 _BETA = {0: 0, 2: 1, 1: 2}   # first joint: vertical, along x (beta = pi), along y (beta = pi/2)
 NAME_SEED = 4711
 OWN = re.compile(r"^S(\d)([RP]+)s(\d+)$")
+# every structure name, the library's (S6RRRRRR10) and synth's own (S4RRPRs1): S, the number
+# of joints, one joint type per joint, a number
+NAME = re.compile(r"^S(\d)([RP]+)s?(\d+)$")
 
 
 def _rank(value, table, free_rank) -> float:

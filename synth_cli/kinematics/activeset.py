@@ -53,7 +53,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import dupstop
 from .clearance import NLP_MARGIN_M
 from .ik import trajectory_ik
 from .nlp import Loop2Problem
@@ -73,13 +72,6 @@ class Run:
     active: int  # clearance rows of a keypoint bounded in the last step
     # those rows (bool per row of a keypoint); None: none, or the last step was the full NLP
     rows: np.ndarray | None = None
-    key: object = None  # the last step's NLP (its row set; dupstop.Optimum.key)
-    # the known optimum (dupstop.Optimum) the start was stopped at (status DUPLICATE; x and
-    # objective are the optimum's), None: not stopped
-    duplicate: object = None
-
-
-DUPLICATE = "Duplicate_Of_Earlier_Optimum"  # Run.status of a start dupstop stopped
 
 
 def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
@@ -98,19 +90,14 @@ def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
 
 
 def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = False,
-                known: np.ndarray | None = None, optima=None) -> Run:
+                known: np.ndarray | None = None) -> Run:
     """Steps 1-3 of the module docstring from x0 (`warm`: the warm solvers, for starts at
     an earlier optimum; kin: the problem's `BatchKinematics`). `known` (bool per clearance
     row of a keypoint): rows that earlier starts of the structure needed; with any, step 1
-    solves the NLP with them (`nlp_rows`) instead of the NLP without rows. `optima`
-    (dupstop.Optimum of earlier starts; None: not watched): a step whose iterate reaches one
-    of its own NLP ends the start as its duplicate (kinematics/dupstop.py)."""
+    solves the NLP with them (`nlp_rows`) instead of the NLP without rows."""
     its, seconds, steps = 0, 0.0, 0
-    if optima is not None:
-        scale, sig = dupstop.design_scale(problem), dupstop.signature_index(problem)
-    stopped: list = []
 
-    def step(solver, x, lo, hi, planes=(), key=None):
+    def step(solver, x, lo, hi, planes=()):
         nonlocal its, seconds, steps
         t0 = time.perf_counter()
         lx, ux = lbx, ubx
@@ -119,40 +106,27 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
             x = np.concatenate([x, w0])
             n_only = np.tile(np.r_[1.0, 1.0, 1.0, np.inf], w0.size // 4)
             lx, ux = np.concatenate([lbx, -n_only]), np.concatenate([ubx, n_only])
-        watch = None if optima is None else dupstop.Watch(
-            [o for o in optima if dupstop.covers(key, o.key)], lo, hi, scale, sig,
-            stop=dupstop.DUP_STOP)
-        with dupstop.watching(watch):
-            sol = solver(x0=x, lbx=lx, ubx=ux, lbg=lo, ubg=hi, p=p)
+        sol = solver(x0=x, lbx=lx, ubx=ux, lbg=lo, ubg=hi, p=p)
         seconds += time.perf_counter() - t0
         stats = solver.stats()
         its += int(stats["iter_count"])
         steps += 1
-        if watch is not None and watch.matched is not None:
-            stopped.append(watch.matched)
-            return DUPLICATE, watch.matched.x, watch.matched.objective
         return (stats["return_status"], np.asarray(sol["x"]).ravel()[:problem.nx],
                 float(sol["f"]))
 
     nc = problem.n_clearance
     active = np.zeros(nc, dtype=bool)  # rows of a keypoint, bounded at every keypoint
-
-    def nlp_key():  # the NLP a step solves (dupstop.Optimum.key)
-        return dupstop.nlp_key(p, "full" if full else active.copy())
-
     full = False
     if nc and known is not None and known.any():
         active |= known
         solver, lbg, ubg, planes = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
-        status, x, f = step(solver, x0, lbg, ubg, planes, nlp_key())
+        status, x, f = step(solver, x0, lbg, ubg, planes)
     else:
         free, _, lbg, ubg = problem.nlp_free  # built first: the others only when needed
-        status, x, f = step(problem.warm_solver_free if warm else free, x0, lbg, ubg,
-                            key=nlp_key())
+        status, x, f = step(problem.warm_solver_free if warm else free, x0, lbg, ubg)
         planes = ()
     if not nc:
-        return Run(status, its, seconds, f, x, steps, 0, key=nlp_key(),
-                   duplicate=stopped[0] if stopped else None)
+        return Run(status, its, seconds, f, x, steps, 0)
     tol = problem.task.solver.constr_viol_tol
     threshold = problem.clearance_thresholds
     for k in range(ROUNDS + 1):
@@ -177,6 +151,5 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
         else:
             active |= near
             solver, lo, hi, planes = problem.nlp_rows(tuple(np.flatnonzero(active)), warm)
-        status, x, f = step(solver, x0, lo, hi, planes, nlp_key())
-    return Run(status, its, seconds, f, x, steps, int(active.sum()), None if full else active,
-               nlp_key(), stopped[0] if stopped else None)
+        status, x, f = step(solver, x0, lo, hi, planes)
+    return Run(status, its, seconds, f, x, steps, int(active.sum()), None if full else active)

@@ -13,7 +13,6 @@ import numpy as np
 from ..structures import Structure
 from ..task.schema import Task
 from ..task.trajectory import Trajectory, build_trajectory
-from . import dupstop
 from .activeset import solve_start
 from .ik import BatchKinematics, check_trajectory, trajectory_ik
 from .iterates import clearance_note
@@ -73,9 +72,6 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
         if starts:
             build_s += build_nlp(problem)  # not before: a structure without starts skips it
         runs, known = [], None  # clearance rows that earlier starts needed (activeset.py)
-        # the optima of the earlier starts, for stopping a start at one (dupstop.py)
-        watched = dupstop.DUP_STOP or dupstop.OBSERVER is not None
-        optima: list[dupstop.Optimum] | None = [] if watched else None
         for st in starts:
             if stop and len(runs) == stop and not any(r.status.converged for r, _ in runs) \
                     and len({r.status for r, _ in runs}) == 1:
@@ -85,12 +81,10 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
                 break  # `infeasible` starts ended infeasible before any converged
             x0 = np.clip(problem.pack(st.rho, st.centre, st.q, st.qd, st.qdd, links), lbx, ubx)
             run = solve_start(problem, kin, x0, lbx, ubx, problem.parameters(links, st.sign),
-                              warm=warm, known=known if carry else None, optima=optima)
+                              warm=warm, known=known if carry else None)
             carried.append(carry and known is not None)
             if run.rows is not None and run.status in CONVERGED:
                 known = run.rows if known is None else known | run.rows
-            if optima is not None and run.status in CONVERGED:
-                optima.append(dupstop.Optimum(run.key, run.x.copy(), run.objective, len(runs)))
             record = StartRecord(SolverStatus.from_ipopt(run.status), run.iterations,
                                  run.seconds, run.objective, st.sign, st.screened)
             runs.append((record, run.x))

@@ -36,7 +36,6 @@ from ..structures import Structure
 from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
-from . import dupstop
 from . import separation as pl
 from .clearance import ACTIVATION_BAND_M, NLP_MARGIN_M, capsule_ends, clearance_rows, self_rows
 from .kernels import kernels
@@ -707,7 +706,6 @@ class Loop2Problem:
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
                 "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g, **COLD_IPOPT,
-                **dupstop.callback(nx_all, g.numel()),
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         if self.exact_hessian:

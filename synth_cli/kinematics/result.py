@@ -23,8 +23,6 @@ class SolverStatus(enum.Enum):
     ERROR_IN_STEP = "Error_In_Step_Computation"
     INVALID_NUMBER = "Invalid_Number_Detected"
     MAX_CPU_TIME = "Maximum_CpuTime_Exceeded"
-    # stopped on its way to an optimum an earlier start had found (kinematics/dupstop.py)
-    DUPLICATE = "Duplicate_Of_Earlier_Optimum"
     OTHER = "other"
 
     @classmethod

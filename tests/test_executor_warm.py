@@ -16,14 +16,18 @@ from synth_cli.pipeline.executor import Job, ProcessExecutor
 TASK = Path(__file__).parent / "resources" / "tiny_2t1r.yaml"
 
 
-def test_started_workers_warm_up_before_their_jobs(tmp_path):
-    ex = ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),)))
+def _pids_of_jobs(ex: ProcessExecutor, count: int) -> dict:
+    """Start ex's 2 workers, run `count` jobs on them, close: job key -> its worker's pid."""
     ex.start(jobs=2)
     try:
-        out = {o.key: o.value for o in ex.run([Job(str(k), jobs.pid_of_worker, k)
-                                                for k in range(6)])}
+        return {o.key: o.value for o in ex.run([Job(str(k), jobs.pid_of_worker, k)
+                                                 for k in range(count)])}
     finally:
         ex.close()
+
+
+def test_started_workers_warm_up_before_their_jobs(tmp_path):
+    out = _pids_of_jobs(ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),))), 6)
     warmed = {int(p.stem) for p in tmp_path.glob("*.warm")}
     # every worker that ran a job had warmed up first (a worker still warming up when the
     # other one had done all jobs is ended by close() before its warm-up finished)
@@ -34,13 +38,7 @@ def test_started_workers_warm_up_before_their_jobs(tmp_path):
 def test_close_ends_idle_workers_without_their_teardown(tmp_path):
     """The workers of a finished pool are idle: close() ends them (SIGTERM) and reaps them
     instead of waiting for their interpreter's teardown (here an atexit hook of 5 s)."""
-    ex = ProcessExecutor(2, warm=(jobs.slow_exit, (str(tmp_path),)))
-    ex.start(jobs=2)
-    try:
-        out = {o.key: o.value for o in ex.run([Job(str(k), jobs.pid_of_worker, k)
-                                                for k in range(4)])}
-    finally:
-        ex.close()
+    out = _pids_of_jobs(ProcessExecutor(2, warm=(jobs.slow_exit, (str(tmp_path),))), 4)
     assert len(out) == 4
     assert not multiprocessing.active_children()
     assert not list(tmp_path.glob("*.exited"))         # no worker reached the end of its hook

@@ -66,9 +66,13 @@ def _worker_init(parent: int, warm=None) -> None:
         warm[0](*warm[1])
 
 
-def stop_pool(pool: cf.ProcessPoolExecutor, grace_s: float = 5.0) -> None:
-    """End a pool now: running jobs are abandoned, every worker process is ended and reaped."""
-    procs = list((getattr(pool, "_processes", None) or {}).values())
+def _processes(pool: cf.ProcessPoolExecutor) -> list:
+    """The pool's worker processes (the pool forgets them once it is shut down)."""
+    return list((getattr(pool, "_processes", None) or {}).values())
+
+
+def _end(procs: list, grace_s: float = 5.0) -> None:
+    """SIGTERM to every live process, SIGKILL to any still alive after grace_s; all reaped."""
     for p in procs:
         if p.is_alive():
             p.terminate()
@@ -77,6 +81,11 @@ def stop_pool(pool: cf.ProcessPoolExecutor, grace_s: float = 5.0) -> None:
         if p.is_alive():
             p.kill()
             p.join(grace_s)
+
+
+def stop_pool(pool: cf.ProcessPoolExecutor, grace_s: float = 5.0) -> None:
+    """End a pool now: running jobs are abandoned, every worker process is ended and reaped."""
+    _end(_processes(pool), grace_s)
     pool.shutdown(wait=True, cancel_futures=True)
 
 
@@ -110,7 +119,7 @@ class ProcessExecutor:
 
     `start` spawns the workers before `run` (they start up while the caller goes on); a pool
     whose jobs all finished is shut down without waiting for its workers to exit, `close`
-    waits for them."""
+    ends them."""
 
     def __init__(self, workers: int, warm=None):
         if workers < 1:
@@ -121,7 +130,7 @@ class ProcessExecutor:
         self._ctx = multiprocessing.get_context("spawn")
         self._live: cf.ProcessPoolExecutor | None = None
         self._started = False  # _live was started by `start` and has run no batch yet
-        self._retired: list = []  # manager threads of finished pools (their workers exit)
+        self._retired: list = []  # (manager thread, workers) of finished pools: idle workers
 
     def _pool(self, workers: int):
         return cf.ProcessPoolExecutor(workers, mp_context=self._ctx, initializer=_worker_init,
@@ -171,8 +180,8 @@ class ProcessExecutor:
             raise
         finally:
             if finished:  # every job done: the workers exit while the caller goes on
-                procs = list((getattr(pool, "_processes", None) or {}).values())
-                self._retired.append((getattr(pool, "_executor_manager_thread", None), procs))
+                self._retired.append((getattr(pool, "_executor_manager_thread", None),
+                                      _processes(pool)))
                 pool.shutdown(wait=False)  # (its manager thread joins the workers)
             else:
                 pool.shutdown(wait=not broken, cancel_futures=True)
@@ -223,13 +232,9 @@ class ProcessExecutor:
             self._started = False
         while self._retired:
             thread, procs = self._retired.pop()
-            for p in procs:
-                if p.is_alive():
-                    p.terminate()
+            _end(procs)
             if thread is not None:
                 thread.join()
-            for p in procs:
-                p.join()
 
 
 def connect_dask(address: str, timeout_s: float = 10.0):

@@ -156,7 +156,7 @@ def signature_of(structure: Structure) -> Signature:
 def get_structure(name: str) -> Structure:
     """The enumerated structure of that name (any task); ConfigError for an unknown name."""
     text = str(name).strip()
-    by_joints = {3: TaskDoF.PLANAR, 4: TaskDoF.SCHOENFLIES, 6: TaskDoF.GENERAL}
+    by_joints = {dof.n_joints: dof for dof in TaskDoF}
     # a text that is no structure name (naming.NAME) is rejected without enumerating
     # structures (all three task DoFs took 11-16 s)
     m = NAME.match(text)

@@ -69,3 +69,32 @@ def test_cache_is_reused(lwr, tmp_path, monkeypatch):
     assert len(files) == 1
     compiled(model.jacobian)
     assert sorted(p.name for p in (tmp_path / "codegen").glob("*.so")) == files
+
+
+def test_quick_build_without_output_checks_equals_the_vm_bit_for_bit(lwr, tmp_path,
+                                                                     monkeypatch):
+    """-O0 builds (regressor stacks) drop the null checks of the output stores: the generated
+    source loses every check, a source with more than one generated function keeps them, and
+    the compiled values equal the virtual machine's bit for bit (the cached stacks stay
+    the same)."""
+    import casadi as ca
+
+    model, rho, _ = lwr
+    monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
+    f = model.wrench_regressor
+    gen = ca.CodeGenerator("w.c", {"with_header": False})
+    gen.add(f)
+    source = gen.dump()
+    assert source.count("if (res[0]!=0) res[0][") > 1000
+    assert "if (res[" not in compiled_module.unchecked_outputs(source)
+    gen.add(model.jacobian)  # two functions: unchanged
+    assert compiled_module.unchecked_outputs(gen.dump()) == gen.dump()
+    q, qd, qdd = _trajectory(64, 7, 3)
+    g = np.array([0.3, -0.2, -9.8])
+    quick = compiled(f, optimize=False)
+    assert quick.is_compiled
+    fast = quick(q, qd, qdd, rho, g)
+    vm = quick.out_arrays(64)
+    quick._run_vm(*quick._prepare((q, qd, qdd, rho, g))[:2], vm, 64)
+    assert np.array_equal(fast, vm[0]) and np.count_nonzero(fast) > 0
+    assert ["wrench_regressor" in p.name for p in (tmp_path / "codegen").glob("*.so")] == [True]

@@ -19,6 +19,7 @@ import hashlib
 import logging
 import os
 import platform
+import re
 import shutil
 import subprocess
 import tempfile
@@ -37,6 +38,15 @@ CFLAGS = ("-O3", "-march=native", "-fPIC", "-shared")
 # for functions evaluated a few times per build (regressor stacks of one candidate): gcc -O0
 # compiles 2-3x faster and the few evaluations stay in the milliseconds
 CFLAGS_QUICK = ("-O0", "-fPIC", "-shared")
+# At -O0 the generated function's stores `if (res[i]!=0) res[i][j]=a;` lose their null checks
+# (the sample loop below binds every output, so none is null): one basic block instead of one
+# per output entry, which gcc -O0 compiles about a third faster for the densified regressor
+# stacks (a 6-joint wrench regressor: 2160 outputs); the arithmetic is the same instructions,
+# so the values stay the virtual machine's bit for bit (tests/test_compiled.py). Only for a
+# source with a single generated function (no calls whose outputs may be null) and not for
+# the optimized flags (whose FMA contraction may follow the block structure). Part of the key.
+UNCHECKED_OUTPUTS = "unchecked-outputs-1"
+_CHECKED_STORE = re.compile(r"if \(res\[(\d+)\]!=0\) (res\[\1\]\[\d+\]=)")
 
 _LOOP = r"""
 #include <stdlib.h>
@@ -261,6 +271,19 @@ class BoundCall:
             raise SolveError(f"{self.f.name}: evaluation failed")
 
 
+def _unchecked(flags) -> bool:
+    """Whether `_compile` drops the output null checks (`UNCHECKED_OUTPUTS`) for `flags`."""
+    return "-O0" in flags
+
+
+def unchecked_outputs(source: str) -> str:
+    """`source` without the null checks of its scalar output stores, when it has a single
+    generated function (else unchanged)."""
+    if source.count("static int casadi_f") != 1:
+        return source
+    return _CHECKED_STORE.sub(r"\2", source)
+
+
 def _compile(f: ca.Function, name: str, cc: str, flags, so: Path) -> None:
     """C code for `f` plus the sample loop, compiled to the shared object `so`."""
     with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
@@ -270,7 +293,8 @@ def _compile(f: ca.Function, name: str, cc: str, flags, so: Path) -> None:
         src = Path(tmp) / f"{name}.c"
         loop = _LOOP.replace("FNAME", f.name()).replace("NIN", str(f.n_in())) \
                     .replace("NOUT", str(f.n_out()))
-        src.write_text(src.read_text() + loop)
+        text = src.read_text()
+        src.write_text((unchecked_outputs(text) if _unchecked(flags) else text) + loop)
         # relative names: the object does not depend on the temporary folder
         proc = subprocess.run([cc, *flags, src.name, "-o", "out.so", "-lm"], cwd=tmp,
                               capture_output=True, text=True)
@@ -292,7 +316,8 @@ def library_key(*parts) -> str:
 def _load(f: ca.Function, cflags=CFLAGS):
     cc = _compiler()
     flags = tuple(cflags) + _openmp_flag()
-    key = library_key(f.serialize(), _LOOP, " ".join(flags))
+    key = library_key(f.serialize(), _LOOP, " ".join(flags),
+                      *((UNCHECKED_OUTPUTS,) if _unchecked(flags) else ()))
     so = CodeCache(cache_dir()).get(
         f.name(), key, lambda path: _compile(f, f"{f.name()}_{key[:24]}", cc, flags, path))
     lib = ctypes.CDLL(str(so))

@@ -8,7 +8,8 @@ array of shape (N, rows, cols) is the stack of row-major matrices.
 
 The shared object is cached on disk (`codecache.CodeCache`: checksummed before every load,
 bounded, safe with concurrent processes), keyed by a hash of the serialized function, the loop
-source, the casadi and synth versions, the compiler, its version and flags, and the CPU. Without a C compiler
+source, the casadi and synth versions, the compiler, its version and flags (at -O0 also the
+`UNCHECKED_OUTPUTS` tag), and the CPU. Without a C compiler
 (or with SYNTH_NO_CODEGEN=1) the same interface runs on CasADi's virtual machine.
 """
 

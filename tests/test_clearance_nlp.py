@@ -198,3 +198,35 @@ def test_nlp_derivatives_with_an_environment():
     lam_g = rng.normal(size=ng)
     assert_same_derivatives(solver, reference_solver(spec), x, p, lam_g,
                             ("nlp_jac_g", "nlp_hess_l"))
+
+
+def test_full_row_derivatives_are_built_on_first_use():
+    """The NLP without rows and the rows' values do not build the Jacobian and Hessian
+    functions of every clearance row (`_ClearanceFunctions`); built later, they equal the
+    ones made from the same SX at once, bit for bit."""
+    from synth_cli.kinematics import examples
+    from synth_cli.kinematics.nlp import Loop2Problem
+    from synth_cli.task import build_trajectory, load_task
+    task = load_task(TASKS / "scara_cell.yaml")
+    problem = Loop2Problem(examples.scara_rrpr(), task, build_trajectory(task))
+    problem.nlp_free  # noqa: B018
+    values = problem.clearance_values(np.zeros(problem.nx))
+    assert values.numel() == problem.m * problem.n_clearance > 0
+    loc = problem._clearance_functions(None)
+    assert "jac" not in loc and "hess" not in loc
+    rc, blk, g, _ = problem._clearance_sx
+    z, lam = ca.vertcat(rc, blk), ca.SX.sym("lam", g.numel())
+    eager_jac = ca.Function("j", [rc, blk], [g, ca.jacobian(g, z)])
+    eager_hess = ca.Function("h", [rc, blk, lam], [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        a, b, c = rng.normal(size=rc.numel()), rng.normal(size=blk.numel()), rng.normal(
+            size=g.numel())
+        for lazy, eager in zip(loc["jac"](a, b), eager_jac(a, b)):
+            assert lazy.sparsity() == eager.sparsity()
+            np.testing.assert_array_equal(np.asarray(lazy.nonzeros()),
+                                          np.asarray(eager.nonzeros()))
+        lazy, eager = loc["hess"](a, b, c), eager_hess(a, b, c)
+        assert lazy.sparsity() == eager.sparsity()
+        np.testing.assert_array_equal(np.asarray(lazy.nonzeros()), np.asarray(eager.nonzeros()))
+    assert "jac" in loc and "hess" in loc

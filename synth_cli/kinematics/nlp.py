@@ -361,20 +361,14 @@ class Loop2Problem:
 
     def _clearance_functions(self, cols: tuple[int, ...] | None):
         """g_c (>= 0) of the rows `cols` of a keypoint (None: all), its Jacobian in z and the
-        triangle of lam . g_c's Hessian; None when there are no such rows."""
+        triangle of lam . g_c's Hessian (those two built on first use); None when there are
+        no such rows."""
         if cols not in self._clearance_fns:
             rc, blk, g, thr = self._clearance_sx
             if cols is not None:
                 g, thr = g[list(cols)], thr[list(cols)]
-            if g.numel() == 0:
-                self._clearance_fns[cols] = None
-            else:
-                z, lam = ca.vertcat(rc, blk), ca.SX.sym("lam", g.numel())
-                self._clearance_fns[cols] = {
-                    "thresholds": thr, "g": ca.Function("kp_clear_g", [rc, blk], [g]),
-                    "jac": ca.Function("kp_clear_jac", [rc, blk], [g, ca.jacobian(g, z)]),
-                    "hess": ca.Function("kp_clear_hess", [rc, blk, lam],
-                                        [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])}
+            self._clearance_fns[cols] = None if g.numel() == 0 else _ClearanceFunctions(
+                rc, blk, g, thr)
         return self._clearance_fns[cols]
 
     @property
@@ -885,6 +879,32 @@ class TaskInputs:
                              ca.horzcat(i6[2], i6[4], i6[5]))
         return cls(v[0], v[1], v[2], v[3], v[4:7], v[7], v[8:11], inertia, v[17:20],
                    v[20:20 + n], v[20 + n], v[21 + n], v[22 + n], v[23 + n], v[24 + n])
+
+
+class _ClearanceFunctions(dict):
+    """"thresholds" and "g" of a set of clearance rows of a keypoint; "jac" (g and its
+    Jacobian in z = [rc, block]) and "hess" (the triangle of lam . g's Hessian) are built on
+    first use: the problem's rows count and values (`n_clearance`, `clearance_values`, the
+    active set's tests) need only g, and the NLP with every row, which needs the derivatives
+    of all of them, is built only when a start needs it (kinematics/activeset.py)."""
+
+    def __init__(self, rc, blk, g, thr):
+        super().__init__(thresholds=thr, g=ca.Function("kp_clear_g", [rc, blk], [g]))
+        self._sx = (rc, blk, g)
+
+    def __missing__(self, key):
+        rc, blk, g = self._sx
+        z = ca.vertcat(rc, blk)
+        if key == "jac":
+            value = ca.Function("kp_clear_jac", [rc, blk], [g, ca.jacobian(g, z)])
+        elif key == "hess":
+            lam = ca.SX.sym("lam", g.numel())
+            value = ca.Function("kp_clear_hess", [rc, blk, lam],
+                                [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])
+        else:
+            raise KeyError(key)
+        self[key] = value
+        return value
 
 
 def determinant(a):

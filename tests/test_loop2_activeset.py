@@ -58,8 +58,8 @@ def test_pruned_sampling_gives_the_same_starts(monkeypatch):
     pruned = []
     real_batch = S._batch
 
-    def batch(problem, kin, rng, count, prune=False):
-        out = real_batch(problem, kin, rng, count, prune)
+    def batch(problem, kin, rho, q, prune=False):
+        out = real_batch(problem, kin, rho, q, prune)
         pruned.append(int(np.isinf(out[5][:, 1:]).any(axis=1).sum()) if prune else 0)
         return out
 
@@ -77,6 +77,48 @@ def test_pruned_sampling_gives_the_same_starts(monkeypatch):
                 assert np.array_equal(getattr(x, name), getattr(y, name)), name
             assert (x.sign, x.screened, x.violation) == (y.sign, y.screened, y.violation)
     assert sum(pruned) > 0
+
+
+def test_rounds_drawn_together_give_the_same_starts(monkeypatch):
+    """Sampling rounds drawn and carried along together where bodies are checked
+    (`starts._ahead`): the same starts bit for bit, the same number of samples drawn and the
+    same generator state afterwards as one round at a time, also where the later rounds of
+    such a draw were not needed (the generator set back); without bodies one at a time."""
+    from synth_cli.kinematics import starts as S
+    real_ahead, real_batch = S._ahead, S._batch
+    sizes, seen = [], set()
+
+    def batch(problem, kin, rho, q, prune=False):
+        sizes.append(rho.shape[0])
+        return real_batch(problem, kin, rho, q, prune)
+
+    monkeypatch.setattr(S, "_batch", batch)
+    for self_collision, radius, cases in ((True, 0.04, ((8, 6), (9, 16))),
+                                          (True, 0.08, ((4, 16), (5, 24))),
+                                          (False, 0.08, ((4, 16),))):
+        _, problem, kin = _planar(self_collision=self_collision, radius=radius)
+        for seed, count in cases:
+            got = {}
+            for together in (False, True):
+                monkeypatch.setattr(S, "_ahead", real_ahead if together else
+                                    (lambda *a: 1))
+                sizes.clear()
+                rng = np.random.default_rng(seed)
+                got[together] = (*generate_starts(problem, kin, rng, count), rng.random(),
+                                 list(sizes))
+            (a, drawn_a, next_a, sizes_a), (b, drawn_b, next_b, sizes_b) = got[False], got[True]
+            assert drawn_a == drawn_b and next_a == next_b and len(a) == len(b) and a
+            for x, y in zip(a, b):
+                for name in ("rho", "centre", "q", "qd", "qdd"):
+                    assert np.array_equal(getattr(x, name), getattr(y, name)), name
+                assert (x.sign, x.screened, x.violation) == (y.sign, y.screened, y.violation)
+            if not self_collision:
+                assert sizes_b == sizes_a
+            elif len(sizes_b) < len(sizes_a):
+                seen.add("together")
+            if sum(sizes_b) > drawn_b:
+                seen.add("dropped")
+    assert seen == {"together", "dropped"}  # both cases occurred
 
 
 def test_active_set_results_satisfy_every_clearance_row():

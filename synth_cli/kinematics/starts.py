@@ -65,15 +65,16 @@ def _wrap(problem: Loop2Problem, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return q - shift[:, None, :], mid - shift
 
 
-def _batch(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator, count: int,
+def _batch(problem: Loop2Problem, kin: BatchKinematics, rho: np.ndarray, q: np.ndarray,
            prune: bool = False):
-    """`count` sampled starts carried along the keypoints. `prune`: samples that cannot be
-    screened after the first keypoint (its inverse kinematics failed, or their bodies collide
-    there) are not carried on; they come back with an infinite IK error at the later keypoints
-    (so not screened, and no fallback). The others get bit for bit what they get unpruned:
+    """The sampled starts (rho, q at the first keypoint; `_sample`) carried along the
+    keypoints. `prune`: samples that cannot be screened after the first keypoint (its inverse
+    kinematics failed, or their bodies collide there) are not carried on; they come back with
+    an infinite IK error at the later keypoints (so not screened, and no fallback). The others
+    get bit for bit what they get unpruned, and what they get in a batch of other samples:
     every sample's Newton steps, rates and clearances are its own."""
     kp, m, n = problem.kp, problem.m, problem.n
-    rho, q = _sample(problem, rng, count)
+    count = rho.shape[0]
     qs, qds, qdds, errs, dets, mus = [], [], [], [], [], []
     qd = qdd = None
     keep = np.arange(count)
@@ -160,23 +161,48 @@ def _collision(problem: Loop2Problem, rho, q) -> np.ndarray:
     return np.where(np.isfinite(out), out, np.inf)
 
 
+def _ahead(problem: Loop2Problem, prune: bool, rounds: int, good: int, need: int) -> int:
+    """How many sampling rounds to draw together after `rounds` with `good` screened starts
+    of the `need`: one where nothing is checked (or unpruned: the old path), else as many as
+    the yield so far says are needed (all that are left when nothing passed). A round costs
+    mostly per keypoint, not per sample, so rounds drawn together cost little more than one
+    (scara_cell: 64 samples 25 ms, 192 samples 33 ms CPU)."""
+    left = ROUNDS - rounds
+    if not (prune and problem.checks_clearance) or not rounds:
+        return 1
+    if not good:
+        return left
+    return max(1, min(left, math.ceil((need - good) * rounds / good)))
+
+
 def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.Generator,
                     count: int, fallback: int = 0) -> tuple[list[Start], int]:
     """Up to `count` screened starts and the number of samples drawn. Sampling goes on in
     rounds until 2 x count starts pass (or ROUNDS are done); the `count` with the smallest soft
-    violation are used. When none passes, the `fallback` least-violating, unscreened."""
+    violation are used. When none passes, the `fallback` least-violating, unscreened.
+    Where bodies are checked, several rounds may be drawn and carried along together
+    (`_ahead`); the rounds that turn out not to be needed are dropped and the generator is set
+    back to where it was after the last round used, so the starts, the samples drawn and the
+    generator's state are those of one round at a time, bit for bit."""
     batch = max(32, 8 * count)
     prune = PRUNE and not fallback  # the fallback ranks unscreened starts by their violation
     good: list[Start] = []
     spare: list[Start] = []
-    drawn = 0
-    for _ in range(ROUNDS):
-        rho, centre, q, qd, qdd, err, det, mu = _batch(problem, kin, rng, batch, prune)
-        drawn += batch
+    rounds = 0
+    while rounds < ROUNDS:
+        ahead = _ahead(problem, prune, rounds, len(good), 2 * count)
+        samples, states = [], []
+        for _ in range(ahead):  # each round's draws as if drawn alone (2T1R: projected)
+            samples.append(_sample(problem, rng, batch))
+            states.append(rng.bit_generator.state)
+        rho, centre, q, qd, qdd, err, det, mu = _batch(
+            problem, kin, np.concatenate([r for r, _ in samples]),
+            np.concatenate([v for _, v in samples]), prune)
+        size = rho.shape[0]
         hard, soft, sign = _violation(problem, q, qd, qdd, err, det, mu)
         if prune:  # only whether a start collides matters: its sum only for the fallback
             ok = hard == 0
-            collision = np.zeros(batch)
+            collision = np.zeros(size)
             if ok.any():
                 collision[ok] = _collision(problem, rho[ok], q[ok])
         else:
@@ -185,13 +211,22 @@ def generate_starts(problem: Loop2Problem, kin: BatchKinematics, rng: np.random.
         if problem.plane is not None:  # the plane out of reach inside the bounds
             off = problem.plane.violation(rho)
             hard = hard + np.where(off > 1e-9, off, 0.0)
-        for i in range(batch):
-            screened = bool(hard[i] == 0)
-            start = Start(rho[i], centre[i], q[i], qd[i], qdd[i], int(sign[i]) or 1, screened,
-                          float(soft[i] if screened else hard[i]))
-            (good if screened else spare).append(start)
-        if len(good) >= 2 * count:
+        enough = False
+        for j in range(ahead):
+            rounds += 1
+            for i in range(j * batch, (j + 1) * batch):
+                screened = bool(hard[i] == 0)
+                start = Start(rho[i], centre[i], q[i], qd[i], qdd[i], int(sign[i]) or 1,
+                              screened, float(soft[i] if screened else hard[i]))
+                (good if screened else spare).append(start)
+            if len(good) >= 2 * count:
+                enough = True
+                if j < ahead - 1:  # the later rounds were not needed: as if never drawn
+                    rng.bit_generator.state = states[j]
+                break
+        if enough:
             break
+    drawn = rounds * batch
     if good:
         good.sort(key=lambda s: s.violation)  # stable: ties keep the sampling order
         return good[:count], drawn

@@ -64,7 +64,7 @@ def sweep(task_path: Path, names: list[str], option_sets: list[dict], rounds: in
     traj = build_trajectory(task)
     listed = list(enumerate_structures(task.dof))
     index = {s.name: i for i, s in enumerate(listed)}
-    cold, warm = dict(nlp.COLD_IPOPT), dict(nlp.WARM_IPOPT)
+    cold, warm = nlp.COLD_IPOPT, nlp.WARM_IPOPT
     try:
         for name in names:
             structure = listed[index[name]]
@@ -72,16 +72,11 @@ def sweep(task_path: Path, names: list[str], option_sets: list[dict], rounds: in
             for opts in schedule(option_sets):
                 for attr in SOLVERS:
                     problem.__dict__.pop(attr, None)
-                nlp.COLD_IPOPT.clear()
-                nlp.COLD_IPOPT.update(cold, **opts.get("cold", {}))
-                nlp.WARM_IPOPT.clear()
-                nlp.WARM_IPOPT.update(warm, **opts.get("warm", {}))
+                nlp.COLD_IPOPT = dict(cold, **opts.get("cold", {}))
+                nlp.WARM_IPOPT = dict(warm, **opts.get("warm", {}))
                 sink(_run(structure, task, traj, index[name], opts["name"], rounds))
     finally:
-        nlp.COLD_IPOPT.clear()
-        nlp.COLD_IPOPT.update(cold)
-        nlp.WARM_IPOPT.clear()
-        nlp.WARM_IPOPT.update(warm)
+        nlp.COLD_IPOPT, nlp.WARM_IPOPT = cold, warm
 
 
 def _run(structure, task, traj, i, label, rounds) -> dict:

@@ -13,7 +13,7 @@ import pytest
 from synth_cli.chain import Placement
 from synth_cli.errors import ConfigError
 from synth_cli.kinematics import NominalLinks, SolverStatus, examples, synthesize
-from synth_cli.kinematics import problems
+from synth_cli.kinematics import nlp, problems
 from synth_cli.kinematics.nominal import SMOOTHING_M, nominal_delta
 from synth_cli.selection.geometry import link_geometry, point_mass_column, tube_columns
 from synth_cli.task import build_trajectory, load_task
@@ -217,3 +217,32 @@ def test_warm_start_that_fails_falls_back_to_the_seeded_multistart(planar):
     for a, b in zip(fell.candidates, cold.candidates):
         assert a.rho == b.rho and a.objectives == b.objectives
         assert np.array_equal(a.q, b.q)
+
+
+def test_warm_ipopt_options_reach_the_warm_solver_and_keep_the_optimum(planar, monkeypatch):
+    """`nlp.WARM_IPOPT` (mu_init 1e-6) against the options before (mu_init 1e-4) in round 2:
+    the warm solver is built with them (fewer IPOPT iterations, as docs/performance.md "Issue
+    15: IPOPT options of loop 2" measured), and the optimum of each warm start is the same."""
+    task, traj = planar
+    s = examples.planar_rrr()
+    n = len(s.joints)
+    first = synthesize(s, task, np.random.default_rng(7), trajectory=traj)
+    links = NominalLinks(tuple(4.0 * np.linspace(1.1, 0.8, n)),
+                         tuple(0.5 * np.linspace(1.3, 0.9, n)))
+    runs = {}
+    for name in ("WARM_IPOPT_BEFORE", "WARM_IPOPT_SWEPT"):
+        monkeypatch.setattr(nlp, "WARM_IPOPT", getattr(nlp, name))
+        problems.clear()  # the solvers are built with the options in place
+        runs[name] = synthesize(s, task, np.random.default_rng(8), trajectory=traj,
+                                links=links, warm_start=first.candidates)
+    problems.clear()
+    before, swept = runs["WARM_IPOPT_BEFORE"], runs["WARM_IPOPT_SWEPT"]
+    assert nlp.WARM_IPOPT_SWEPT["ipopt.mu_init"] < nlp.WARM_IPOPT_BEFORE["ipopt.mu_init"]
+    assert len(before.starts) == len(swept.starts) == len(first.candidates)
+    it_b, it_s = (sum(st.iterations for st in r.starts) for r in (before, swept))
+    assert it_s < it_b, (it_s, it_b)
+    for a, b in zip(before.starts, swept.starts):
+        assert a.status.converged and b.status.converged
+        assert abs(a.objective - b.objective) <= 1e-6 * abs(a.objective), (a, b)
+    assert [c.objectives.total for c in before.candidates] == pytest.approx(
+        [c.objectives.total for c in swept.candidates], rel=1e-6)

@@ -57,8 +57,14 @@ SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper k
 # and all 2T1R structures, 8 starts each: 25 / 20 / 12 % fewer iterations, as many or more
 # starts converged, the same best optimum for every structure (1e-4 was no better).
 COLD_IPOPT = {"ipopt.mu_init": 1e-3}
-# IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations)
-WARM_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
+# IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations):
+# the rounds 2-3 of the pipeline and warm starts. WARM_IPOPT is the switch (read when a solver
+# is built): mu_init 1e-6 instead of 1e-4 (benchmarks/ipopt_options.py, docs/performance.md
+# "Issue 15: IPOPT options of loop 2": 16-29 % fewer iterations in rounds 2-3 on 2T1R and 3T1R
+# samples, objectives equal to 1e-9 relative); WARM_IPOPT_BEFORE restores the options before.
+WARM_IPOPT_BEFORE = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
+WARM_IPOPT_SWEPT = dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6})
+WARM_IPOPT = WARM_IPOPT_SWEPT
 # The task DoFs whose NLP has the model torques as decision variables, with an equality row
 # tau = invdyn(q, qd, qdd) per keypoint (the objective: sum tau^2 of the variables); for the
 # others no torque variables or rows, the objective takes invdyn directly (docs/performance.md

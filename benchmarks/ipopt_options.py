@@ -8,8 +8,8 @@ structures under several option sets, interleaved per structure (not a test).
     .venv/bin/python benchmarks/ipopt_options.py --summary /tmp/x/sweep.jsonl
 
 Each option set is a JSON object: "name", "cold" (entries added to `nlp.COLD_IPOPT`, the
-options of a start's solves) and "warm" (added to `nlp.WARM_IPOPT`, the solves of rounds 2-3
-from earlier optima). The baseline (the options as they are, "base") runs first for every
+options of a start's solves) and "warm" (added to every task DoF's `nlp.WARM_IPOPT`, the solves
+of rounds 2-3 from earlier optima). The baseline (the options as they are, "base") runs first for every
 structure and again after every second option set, so each structure sees base, A, B, base,
 C, D, ... in one process within a minute or two (the machine drifts; compare IPOPT iterations
 first, CPU second). The structure's problem is built once; before each run its solvers are
@@ -73,7 +73,7 @@ def sweep(task_path: Path, names: list[str], option_sets: list[dict], rounds: in
                 for attr in SOLVERS:
                     problem.__dict__.pop(attr, None)
                 nlp.COLD_IPOPT = dict(cold, **opts.get("cold", {}))
-                nlp.WARM_IPOPT = dict(warm, **opts.get("warm", {}))
+                nlp.WARM_IPOPT = {dof: dict(o, **opts.get("warm", {})) for dof, o in warm.items()}
                 sink(_run(structure, task, traj, index[name], opts["name"], rounds))
     finally:
         nlp.COLD_IPOPT, nlp.WARM_IPOPT = cold, warm

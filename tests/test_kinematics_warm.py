@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from synth_cli.chain import Placement
+from synth_cli.dof import TaskDoF
 from synth_cli.errors import ConfigError
 from synth_cli.kinematics import NominalLinks, SolverStatus, examples, synthesize
 from synth_cli.kinematics import nlp, problems
@@ -220,24 +221,28 @@ def test_warm_start_that_fails_falls_back_to_the_seeded_multistart(planar):
 
 
 def test_warm_ipopt_options_reach_the_warm_solver_and_keep_the_optimum(planar, monkeypatch):
-    """`nlp.WARM_IPOPT` (mu_init 1e-6) against the options before (mu_init 1e-4) in round 2:
-    the warm solver is built with them (fewer IPOPT iterations, as docs/performance.md "Issue
-    15: IPOPT options of loop 2" measured), and the optimum of each warm start is the same."""
+    """`nlp.WARM_IPOPT` of 2T1R (mu_init 1e-6) against the options before (mu_init 1e-4, still
+    those of 3T1R) in round 2: the warm solver is built with them (fewer IPOPT iterations, as
+    docs/performance.md "Issue 15: IPOPT options of loop 2" measured), and the optimum of each
+    warm start is the same."""
     task, traj = planar
     s = examples.planar_rrr()
     n = len(s.joints)
     first = synthesize(s, task, np.random.default_rng(7), trajectory=traj)
     links = NominalLinks(tuple(4.0 * np.linspace(1.1, 0.8, n)),
                          tuple(0.5 * np.linspace(1.3, 0.9, n)))
+    assert nlp.WARM_IPOPT[TaskDoF.SCHOENFLIES] == nlp.WARM_IPOPT_BEFORE
+    swept = nlp.WARM_IPOPT[TaskDoF.PLANAR]
+    assert swept["ipopt.mu_init"] < nlp.WARM_IPOPT_BEFORE["ipopt.mu_init"]
     runs = {}
-    for name in ("WARM_IPOPT_BEFORE", "WARM_IPOPT_SWEPT"):
-        monkeypatch.setattr(nlp, "WARM_IPOPT", getattr(nlp, name))
+    for name, options in (("before", dict.fromkeys(TaskDoF, nlp.WARM_IPOPT_BEFORE)),
+                          ("swept", nlp.WARM_IPOPT)):
+        monkeypatch.setattr(nlp, "WARM_IPOPT", options)
         problems.clear()  # the solvers are built with the options in place
         runs[name] = synthesize(s, task, np.random.default_rng(8), trajectory=traj,
                                 links=links, warm_start=first.candidates)
     problems.clear()
-    before, swept = runs["WARM_IPOPT_BEFORE"], runs["WARM_IPOPT_SWEPT"]
-    assert nlp.WARM_IPOPT_SWEPT["ipopt.mu_init"] < nlp.WARM_IPOPT_BEFORE["ipopt.mu_init"]
+    before, swept = runs["before"], runs["swept"]
     assert len(before.starts) == len(swept.starts) == len(first.candidates)
     it_b, it_s = (sum(st.iterations for st in r.starts) for r in (before, swept))
     assert it_s < it_b, (it_s, it_b)

@@ -58,13 +58,16 @@ SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper k
 # starts converged, the same best optimum for every structure (1e-4 was no better).
 COLD_IPOPT = {"ipopt.mu_init": 1e-3}
 # IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations):
-# the rounds 2-3 of the pipeline and warm starts. WARM_IPOPT is the switch (read when a solver
-# is built): mu_init 1e-6 instead of 1e-4 (benchmarks/ipopt_options.py, docs/performance.md
-# "Issue 15: IPOPT options of loop 2": 16-29 % fewer iterations in rounds 2-3 on 2T1R and 3T1R
-# samples, objectives equal to 1e-9 relative); WARM_IPOPT_BEFORE restores the options before.
+# the pipeline's rounds 2-3 and other warm starts; per task DoF, read when a solver is built.
+# For 2T1R and 3T3R mu_init 1e-6 instead of 1e-4 (docs/performance.md "Issue 15: IPOPT options
+# of loop 2", benchmarks/ipopt_options.py: 16 % / 30 % fewer iterations in rounds 2-3 on the
+# samples, objectives equal to 1e-9 but for one 3T3R structure, 1.5e-4 worse; for 3T1R no
+# fewer). The switch: WARM_IPOPT = dict.fromkeys(TaskDoF, WARM_IPOPT_BEFORE) restores the
+# options before.
 WARM_IPOPT_BEFORE = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
-WARM_IPOPT_SWEPT = dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6})
-WARM_IPOPT = WARM_IPOPT_SWEPT
+WARM_IPOPT = {TaskDoF.PLANAR: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6}),
+              TaskDoF.SCHOENFLIES: WARM_IPOPT_BEFORE,
+              TaskDoF.GENERAL: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6})}
 # The task DoFs whose NLP has the model torques as decision variables, with an equality row
 # tau = invdyn(q, qd, qdd) per keypoint (the objective: sum tau^2 of the variables); for the
 # others no torque variables or rows, the objective takes invdyn directly (docs/performance.md
@@ -564,7 +567,7 @@ class Loop2Problem:
             if warm:
                 spec, opts = self._specs[(rows, planes) if planes else rows]
                 solver = ca.nlpsol(f"loop2_{self.structure.name}_rows_warm", "ipopt", spec,
-                                   dict(opts, **WARM_IPOPT))
+                                   dict(opts, **WARM_IPOPT[self.dof]))
             self._subsets[key] = (solver, lbg, ubg, planes)
         return self._subsets[key]
 
@@ -771,7 +774,7 @@ class Loop2Problem:
         spec, opts = self._specs[cols if self.n_clearance else None]
         suffix = "_warm" if cols is None or not self.n_clearance else "_free_warm"
         return ca.nlpsol(f"loop2_{self.structure.name}{suffix}", "ipopt", spec,
-                         dict(opts, **WARM_IPOPT))
+                         dict(opts, **WARM_IPOPT[self.dof]))
 
     @cached_property
     def warm_solver(self) -> ca.Function:

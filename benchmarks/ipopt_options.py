@@ -14,7 +14,8 @@ structure and again after every second option set, so each structure sees base, 
 C, D, ... in one process within a minute or two (the machine drifts; compare IPOPT iterations
 first, CPU second). The structure's problem is built once; before each run its solvers are
 dropped, so they are built again with the options of the run (the keypoint functions and their
-compiled code are kept). Seeds as `benchmarks/loop2.py`: the structure's index in
+compiled code are kept). With `--rounds 3` and only "warm" option sets, round 1 runs once per
+structure and every option set's rounds 2-3 start from its result. Seeds as `benchmarks/loop2.py`: the structure's index in
 `enumerate_structures(dof)`.
 
 `--summary` prints per option set the iterations and CPU against the mean of the baseline's
@@ -69,23 +70,33 @@ def sweep(task_path: Path, names: list[str], option_sets: list[dict], rounds: in
         for name in names:
             structure = listed[index[name]]
             problem, _, _ = problems.cached_problem(structure, task, traj)
+            first = None  # round 1, when no option set changes its options
             for opts in schedule(option_sets):
                 for attr in SOLVERS:
                     problem.__dict__.pop(attr, None)
                 nlp.COLD_IPOPT = dict(cold, **opts.get("cold", {}))
                 nlp.WARM_IPOPT = {dof: dict(o, **opts.get("warm", {})) for dof, o in warm.items()}
-                sink(_run(structure, task, traj, index[name], opts["name"], rounds))
+                row, result = _run(structure, task, traj, index[name], opts["name"], rounds,
+                                   first)
+                if rounds > 1 and not any("cold" in o for o in option_sets):
+                    first = (row, result)
+                sink(row)
     finally:
         nlp.COLD_IPOPT, nlp.WARM_IPOPT = cold, warm
 
 
-def _run(structure, task, traj, i, label, rounds) -> dict:
-    c0 = time.process_time()
-    r = synthesize(structure, task, np.random.default_rng([task.seed, i]), trajectory=traj)
-    row = {"options": label, "structure": structure.name, "cpu_s": time.process_time() - c0,
-           "status": r.status.value, "iterations": sum(s.iterations for s in r.starts),
-           "starts": len(r.starts), "converged": sum(s.status.converged for s in r.starts),
-           "best": r.candidates[0].objectives.total if r.candidates else None}
+def _run(structure, task, traj, i, label, rounds, first=None) -> tuple[dict, object]:
+    """One run's row and round-1 result; `first`: (row, result) of round 1 to reuse."""
+    if first is None:
+        c0 = time.process_time()
+        r = synthesize(structure, task, np.random.default_rng([task.seed, i]), trajectory=traj)
+        row = {"structure": structure.name, "cpu_s": time.process_time() - c0,
+               "status": r.status.value, "iterations": sum(s.iterations for s in r.starts),
+               "starts": len(r.starts), "converged": sum(s.status.converged for s in r.starts),
+               "best": r.candidates[0].objectives.total if r.candidates else None}
+    else:
+        row, r = first
+    row = dict(row, options=label)
     if rounds > 1 and r.feasible:
         from loop2 import later_rounds  # benchmarks/loop2.py
 
@@ -93,7 +104,7 @@ def _run(structure, task, traj, i, label, rounds) -> dict:
         w = later_rounds(structure, task, traj, r, rounds)
         row.update(warm_cpu_s=time.process_time() - c0, warm_iterations=w["warm_iterations"],
                    warm_best=w["warm_best"][-1] if w["warm_best"] else None)
-    return row
+    return row, r
 
 
 def summary(rows: list[dict], prefix: str = "") -> None:
@@ -107,11 +118,9 @@ def summary(rows: list[dict], prefix: str = "") -> None:
     print(f"{'options':<18}{'n':>3}{'iters':>7}{'iters %':>9}{'cpu s':>7}{'cpu %':>7}"
           f"{'status':>7}{'conv':>5}{'rel med':>9}{'worse':>6}{'better':>7}  objective diffs")
     for label, runs in by.items():
-        common = [s for s in runs if s in base]
-        if not common:
-            continue
         key_it, key_cpu, key_best = (f"{prefix}iterations", f"{prefix}cpu_s", f"{prefix}best")
-        if any(key_it not in runs[s][-1] for s in common):
+        common = [s for s in runs if s in base and key_it in base[s][0] and key_it in runs[s][-1]]
+        if not common:
             continue
         its = sum(runs[s][-1][key_it] for s in common)
         b_its = sum(mean(s, key_it) for s in common)

@@ -1,9 +1,8 @@
 """The loop-2 NLP of one structure and task: built once in SX, solved from many starts.
 
 Decision variables: rho (link parameters and base placement), and at each of the M keypoints
-q, qd / v_ref, qdd / a_ref (lifted velocities and accelerations) and, for the DoFs in
-LIFTED_TORQUES (by default all), tau / t_ref (the model torques, with a row tau = invdyn per
-keypoint; otherwise the objective takes invdyn directly). Constraints per keypoint:
+q, qd / v_ref, qdd / a_ref (lifted velocities and accelerations) and tau / t_ref (the model
+torques, with a row tau = invdyn per keypoint). Constraints per keypoint:
 pose (position rows / L, orientation as tan(theta/2) u), J qd = xd, J qdd + Jd qd = xdd, the
 orientation error below 120 degrees, the conditioning bound mu >= mu_min with
 mu = sign det(Js) / (|Js|_F^2 / n)^(n/2) (Js: task rows, translational rows / L; sign fixed per
@@ -68,14 +67,6 @@ WARM_IPOPT_BEFORE = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bou
 WARM_IPOPT = {TaskDoF.PLANAR: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6}),
               TaskDoF.SCHOENFLIES: WARM_IPOPT_BEFORE,
               TaskDoF.GENERAL: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6})}
-# The task DoFs whose NLP has the model torques as decision variables, with an equality row
-# tau = invdyn(q, qd, qdd) per keypoint (the objective: sum tau^2 of the variables); for the
-# others no torque variables or rows, the objective takes invdyn directly (docs/performance.md
-# "Issue 15: a smaller loop-2 NLP": n fewer variables and rows per keypoint, cheaper IPOPT
-# iterations, but other iterates and, for 3T3R, often other local optima). Read when a problem
-# is built (`Loop2Problem.lifted`); the keypoint functions of the two variants differ, hence
-# their compiled-code cache keys.
-LIFTED_TORQUES = frozenset(TaskDoF)
 
 
 def mu_bound(kappa: float, n: int) -> float:
@@ -126,8 +117,7 @@ class Loop2Problem:
         self.chain = structure.chain(base=base)
         self.n = self.chain.n
         self.dof: TaskDoF = task.dof
-        self.lifted = task.dof in LIFTED_TORQUES
-        self.nb = (4 if self.lifted else 3) * self.n  # a keypoint's block: q, qd, qdd(, tau)
+        self.nb = 4 * self.n  # a keypoint's block: q, qd, qdd, tau
         self.rows = list(task.dof.indices)
         self.n_trans = task.dof.n_translations
         if len(self.rows) != self.n:
@@ -218,7 +208,7 @@ class Loop2Problem:
     # -- NLP -----------------------------------------------------------------------------
     # The NLP is a sum over keypoints: every nonlinear constraint and objective term of a
     # keypoint depends only on rho, the window centres c and that keypoint's block (q, qd,
-    # qdd(, tau)). Its functions are built once for a generic keypoint (the keypoint's pose and
+    # qdd, tau). Its functions are built once for a generic keypoint (the keypoint's pose and
     # twist are inputs), mapped over the M keypoints and their derivatives scattered into the
     # NLP's sparse Jacobian and Hessian. IPOPT gets these as grad_f, jac_g and hess_lag: the
     # same derivatives as CasADi's own SX NLP (which colours the whole Hessian symbolically:
@@ -307,18 +297,15 @@ class Loop2Problem:
         kp = (data[:3], ca.reshape(data[3:12], 3, 3), data[12:18], data[18:24])
         e, ori, mu, tau_model, ci = self._keypoint_terms(q, qd, qdd, rho, sign, kp,
                                                          self._delta(rho, centre, links, tk), tk)
-        # lifted torques (`LIFTED_TORQUES`): the variables tau with the row tau = invdyn
-        if self.lifted:
-            g = ca.vertcat(e, (tk.t_ref * blk[3 * n:] - tau_model) / tk.t_ref, ori, mu)
-        else:
-            g = ca.vertcat(e, ori, mu)
+        # lifted torques: the Hessian of sum tau^2 through tau(q, ...) is twice as large
+        g = ca.vertcat(e, (tk.t_ref * blk[3 * n:] - tau_model) / tk.t_ref, ori, mu)
         # a zero weight drops its term exactly (the condition index is infinite where det J = 0)
         # a term with a zero weight is left out (so the functions depend on which weights are
         # zero: the Hessian's sparsity, hence IPOPT's path, stays as with constant weights);
         # the same operations as with the weights as constants: the same values bit for bit
         w = self.task.objective
         f = ca.SX(0)
-        if w.effort and self.lifted:
+        if w.effort:
             f += tk.w_effort * ca.sumsqr(blk[3 * n:]) / tk.mn
         if w.joint_velocity:
             f += tk.w_velocity * ca.sumsqr(qd) / tk.mn
@@ -327,13 +314,7 @@ class Loop2Problem:
         z = ca.vertcat(rc, blk)
         lam, sigma = ca.SX.sym("lam", g.numel()), ca.SX.sym("sigma")
         ins = [rc, blk, data, sign, links, task]
-        if self.lifted or not w.effort:
-            hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), z)[0])
-        else:  # f without the effort term here
-            c = tk.w_effort / (tk.mn * tk.t_ref**2)
-            hess = ca.triu(_hessian_with_squares(z, sigma * f + ca.dot(lam, g), tau_model,
-                                                 c * sigma))
-            f = c * ca.sumsqr(tau_model) + f
+        hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), z)[0])
         return {"g": ca.Function("kp_g", ins, [g]),
                 "jac": ca.Function("kp_jac", ins, [g, ca.jacobian(g, z)]),
                 "f": ca.Function("kp_f", ins, [f, ca.gradient(f, z)]),
@@ -800,7 +781,7 @@ class Loop2Problem:
 
     # -- variable layout -----------------------------------------------------------------
     def split(self, x):
-        """x -> per keypoint lists of q, qd, qdd, tau (unscaled; tau None where not lifted)."""
+        """x -> per keypoint lists of q, qd, qdd, tau (unscaled)."""
         n, nr, t_ref = self.n, self.chain.n_rho, self.task.objective.effort_reference_nm
         qs, qds, qdds, taus = [], [], [], []
         for k in range(self.m):
@@ -808,7 +789,7 @@ class Loop2Problem:
             qs.append(x[o:o + n])
             qds.append(self.v_ref * x[o + n:o + 2 * n])
             qdds.append(self.a_ref * x[o + 2 * n:o + 3 * n])
-            taus.append(t_ref * x[o + 3 * n:o + 4 * n] if self.lifted else None)
+            taus.append(t_ref * x[o + 3 * n:o + 4 * n])
         return qs, qds, qdds, taus
 
     @cached_property
@@ -828,13 +809,9 @@ class Loop2Problem:
 
     def pack(self, rho, centre, q, qd, qdd, links: NominalLinks) -> np.ndarray:
         """The NLP vector; the lifted torques are computed from the rest (with `links`)."""
-        parts = [q, qd / self.v_ref, qdd / self.a_ref]
-        if self.lifted:
-            tau = np.asarray(self._tau_map(q.T, qd.T, qdd.T, rho, centre,
-                                           links.vector(self.n))).T
-            parts.append(np.where(np.isfinite(tau), tau, 0.0)
-                         / self.task.objective.effort_reference_nm)
-        blocks = np.concatenate(parts, axis=1)
+        tau = np.asarray(self._tau_map(q.T, qd.T, qdd.T, rho, centre, links.vector(self.n))).T
+        tau = np.where(np.isfinite(tau), tau, 0.0) / self.task.objective.effort_reference_nm
+        blocks = np.concatenate([q, qd / self.v_ref, qdd / self.a_ref, tau], axis=1)
         return np.concatenate([rho, centre, blocks.ravel()])
 
     def unpack(self, x: np.ndarray):
@@ -932,19 +909,6 @@ def determinant(a):
             new[cols] = acc
         minors = new
     return minors[tuple(range(n))]
-
-
-def _hessian_with_squares(z, lag, r, c):
-    """The Hessian in z of lag + c |r(z)|^2 (c not depending on z): lag's Hessian plus
-    2 c (J^T J + sum_i r_i H_i) with J = dr/dz, H_i = d^2 r_i / dz^2. The second part as the
-    Hessian of t . r with t a symbol replaced by 2 c r afterwards, so that r's second
-    derivatives are formed once, as for lam . g, not through the gradient of |r|^2 (for the
-    torques of S6RPRRRP11's keypoint 74 092 SX instructions against 98 697 with CasADi's
-    `hessian` of lag + c |r|^2; the lifted NLP's Hessian: 63 001)."""
-    t = ca.SX.sym("t", r.numel())
-    h = ca.substitute(ca.hessian(lag + ca.dot(t, r), z)[0], t, 2 * c * r)
-    jac = ca.jacobian(r, z)
-    return h + 2 * c * ca.mtimes(jac.T, jac)
 
 
 def _triplet(sp: ca.Sparsity) -> tuple[np.ndarray, np.ndarray]:

@@ -3,9 +3,8 @@ kinematics of one (structure, task, trajectory) are built once and reused by eve
 
 The key is the structure's name and a SHA-256 of everything the problem depends on: the
 structure record, the task's content except what loop 2 never reads (name, source, seed,
-catalogs, drive-train settings), the trajectory samples (times, poses, twists) and the NLP's
-variant (`nlp.LIFTED_TORQUES`). The nominal link model is not in the key: it is an NLP
-parameter. Bounded LRU (MAX_PROBLEMS).
+catalogs, drive-train settings), and the trajectory samples (times, poses, twists). The
+nominal link model is not in the key: it is an NLP parameter. Bounded LRU (MAX_PROBLEMS).
 """
 
 from __future__ import annotations
@@ -21,7 +20,6 @@ import numpy as np
 from ..structures import Structure
 from ..task.schema import Task
 from ..task.trajectory import Trajectory
-from . import nlp
 from .ik import BatchKinematics
 from .nlp import Loop2Problem
 
@@ -49,7 +47,6 @@ def problem_key(structure: Structure, task: Task, traj: Trajectory, *,
                                          environment=type(task.environment)())
     h = hashlib.sha256(repr(structure).encode())
     h.update(repr(loop2_task).encode())
-    h.update(repr(task.dof in nlp.LIFTED_TORQUES).encode())  # the NLP's variant (nlp.py)
     for a in (traj.t_s, traj.position_m, traj.rotation, traj.twist, traj.twist_rate):
         a = np.ascontiguousarray(a, dtype=float)
         h.update(repr(a.shape).encode())

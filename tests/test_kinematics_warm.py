@@ -222,7 +222,7 @@ def test_warm_start_that_fails_falls_back_to_the_seeded_multistart(planar):
 
 def test_warm_ipopt_options_reach_the_warm_solver_and_keep_the_optimum(planar, monkeypatch):
     """`nlp.WARM_IPOPT` of 2T1R (mu_init 1e-6) against the options before (mu_init 1e-4, still
-    those of 3T1R) in round 2: the warm solver is built with them (fewer IPOPT iterations, as
+    those of 3T1R and 3T3R) in round 2: the warm solver is built with them (fewer IPOPT iterations, as
     docs/performance.md "Issue 15: IPOPT options of loop 2" measured), and the optimum of each
     warm start is the same."""
     task, traj = planar
@@ -232,6 +232,7 @@ def test_warm_ipopt_options_reach_the_warm_solver_and_keep_the_optimum(planar, m
     links = NominalLinks(tuple(4.0 * np.linspace(1.1, 0.8, n)),
                          tuple(0.5 * np.linspace(1.3, 0.9, n)))
     assert nlp.WARM_IPOPT[TaskDoF.SCHOENFLIES] == nlp.WARM_IPOPT_BEFORE
+    assert nlp.WARM_IPOPT[TaskDoF.GENERAL] == nlp.WARM_IPOPT_BEFORE
     swept = nlp.WARM_IPOPT[TaskDoF.PLANAR]
     assert swept["ipopt.mu_init"] < nlp.WARM_IPOPT_BEFORE["ipopt.mu_init"]
     runs = {}

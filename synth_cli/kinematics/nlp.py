@@ -58,15 +58,17 @@ SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper k
 COLD_IPOPT = {"ipopt.mu_init": 1e-3}
 # IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations):
 # the pipeline's rounds 2-3 and other warm starts; per task DoF, read when a solver is built.
-# For 2T1R and 3T3R mu_init 1e-6 instead of 1e-4 (docs/performance.md "Issue 15: IPOPT options
-# of loop 2", benchmarks/ipopt_options.py: 16 % / 30 % fewer iterations in rounds 2-3 on the
-# samples, objectives equal to 1e-9 but for one 3T3R structure, 1.5e-4 worse; for 3T1R no
-# fewer). The switch: WARM_IPOPT = dict.fromkeys(TaskDoF, WARM_IPOPT_BEFORE) restores the
-# options before.
+# For 2T1R mu_init 1e-6 instead of 1e-4 (docs/performance.md "Issue 15: IPOPT options of loop
+# 2", benchmarks/ipopt_options.py: 16 % fewer iterations in rounds 2-3, objectives equal to
+# 1e-12). Not for 3T1R (no fewer iterations on its sample) nor 3T3R: there 18-32 % fewer
+# iterations in rounds 2-3 (2-3 % of a whole run), but 2 of 19 sampled structures ended worse
+# (by 1.5e-4 and 0.44 %) and none better: a warm start then stays near an optimum that a
+# larger mu_init leaves for a better one. The switch: WARM_IPOPT = dict.fromkeys(TaskDoF,
+# WARM_IPOPT_BEFORE) restores the options before.
 WARM_IPOPT_BEFORE = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
 WARM_IPOPT = {TaskDoF.PLANAR: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6}),
               TaskDoF.SCHOENFLIES: WARM_IPOPT_BEFORE,
-              TaskDoF.GENERAL: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6})}
+              TaskDoF.GENERAL: WARM_IPOPT_BEFORE}
 
 
 def mu_bound(kappa: float, n: int) -> float:

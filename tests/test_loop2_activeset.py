@@ -179,3 +179,34 @@ def test_without_rows_one_plain_solve():
     plain = np.asarray(solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=p)["x"]).ravel()
     run = solve_start(problem, kin, x0, lbx, ubx, p)
     assert run.steps == 1 and np.array_equal(run.x, plain)
+
+
+def test_rows_ipopt_options_only_in_the_nlps_with_rows(monkeypatch):
+    """nlp.ROWS_IPOPT reaches the NLPs with clearance rows or separating planes (the full NLP
+    and `nlp_rows`, cold and warm), not the NLP without rows, nor any NLP of a problem
+    without bodies (whose one NLP is its `nlp_free`)."""
+    from synth_cli.kinematics import nlp as N
+    marker = {"ipopt.max_soc": 0}
+    monkeypatch.setattr(N, "ROWS_IPOPT", marker)
+    task = load_task(TASKS / "planar_pick_place.yaml")
+    traj = build_trajectory(task)
+    problem = N.Loop2Problem(examples.planar_rrr(), task, traj)
+    assert problem.n_clearance and problem.plane_units
+    problem.nlp_free  # noqa: B018
+    problem.nlp  # noqa: B018
+    unit = problem.plane_unit_of_row
+    plane_row = int(np.flatnonzero(unit >= 0)[0])
+    problem.nlp_rows((plane_row,))
+    problem.nlp_rows((plane_row,), warm=True)
+    specs = problem._specs
+    assert "ipopt.max_soc" not in specs[()][1]
+    assert specs[None][1]["ipopt.max_soc"] == 0
+    with_planes = [k for k in specs if isinstance(k, tuple) and len(k) == 2
+                   and isinstance(k[1], tuple) and k[1]]
+    assert with_planes and all(specs[k][1]["ipopt.max_soc"] == 0 for k in with_planes)
+    free_task = dataclasses.replace(task, bodies=dataclasses.replace(task.bodies,
+                                                                     self_collision=False))
+    free = N.Loop2Problem(examples.planar_rrr(), free_task, traj)
+    assert not free.n_clearance
+    free.nlp_free  # noqa: B018
+    assert all("ipopt.max_soc" not in opts for _, opts in free._specs.values())

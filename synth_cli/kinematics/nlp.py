@@ -56,6 +56,17 @@ SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper k
 # and all 2T1R structures, 8 starts each: 25 / 20 / 12 % fewer iterations, as many or more
 # starts converged, the same best optimum for every structure (1e-4 was no better).
 COLD_IPOPT = {"ipopt.mu_init": 1e-3}
+# IPOPT options of the NLPs with clearance rows or separating planes only (`nlp_rows`, `nlp`;
+# after COLD_IPOPT, before WARM_IPOPT in the warm ones); {} switches it off (those NLPs then
+# solve with the options of the one without rows). No minimum of iterative-refinement steps per linear solve
+# and no second-order corrections: their augmented systems (planes: 4 variables and 5 rows per
+# pair and keypoint) make each backsolve dear. scara_cell, every 3rd structure, bodies on,
+# interleaved: 21.7-22.6 against 24.8-24.9 s CPU, 3839 against 3956 iterations; whole runs of
+# the three small examples and a 3T3R sample keep every status, the objectives' median
+# relative difference <= 1e-10, the same five best (docs/performance.md "Issue 12: the bodies-on
+# overhead"). The NLP without rows (every start's first solve, and every solve of a task
+# without bodies) does not get them.
+ROWS_IPOPT: dict = {"ipopt.min_refinement_steps": 0, "ipopt.max_soc": 0}
 # IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations):
 # the pipeline's rounds 2-3 and other warm starts; per task DoF, read when a solver is built.
 # For 2T1R mu_init 1e-6 instead of 1e-4 (docs/performance.md "Issue 15: IPOPT options of loop
@@ -692,6 +703,8 @@ class Loop2Problem:
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
                 "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g, **COLD_IPOPT,
+                **(ROWS_IPOPT if (which is None and self.n_clearance) or which or planes
+                   else {}),
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         if self.exact_hessian:

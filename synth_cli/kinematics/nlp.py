@@ -61,11 +61,11 @@ COLD_IPOPT = {"ipopt.mu_init": 1e-3}
 # solve with the options of the one without rows). No minimum of iterative-refinement steps
 # per linear solve and no second-order corrections: their augmented systems (planes: 4
 # variables and 5 rows per pair and keypoint) make each backsolve dear. scara_cell, every
-# 3rd structure, bodies on, interleaved: 21.7-22.6 against 24.8-24.9 s CPU, 3839 against 3956
-# iterations; whole runs of the three small examples and a 3T3R sample keep every status, the objectives' median
-# relative difference <= 1e-10, the same five best (docs/performance.md "Issue 12: the
-# bodies-on overhead"). The NLP without rows (every start's first solve, and every solve of
-# a task without bodies) does not get them.
+# 3rd structure, bodies on, interleaved: 21.7-22.6 against 24.8-24.9 s CPU, 3839 against
+# 3956 iterations; whole runs of the three small examples and a 3T3R sample keep every
+# status, the objectives' median relative difference <= 1e-10, the same five best
+# (docs/performance.md "Issue 12: the bodies-on overhead"). The NLP without rows (every
+# start's first solve, and every solve of a task without bodies) does not get them.
 ROWS_IPOPT: dict = {"ipopt.min_refinement_steps": 0, "ipopt.max_soc": 0}
 # IPOPT from an earlier optimum (benchmarks/loop2.py --rounds: 7-16 instead of 13-150 iterations):
 # the pipeline's rounds 2-3 and other warm starts; per task DoF, read when a solver is built.

@@ -703,8 +703,7 @@ class Loop2Problem:
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
                 "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g, **COLD_IPOPT,
-                **(ROWS_IPOPT if (which is None and self.n_clearance) or which or planes
-                   else {}),
+                **(ROWS_IPOPT if clear is not None or plane is not None else {}),
                 "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         if self.exact_hessian:

@@ -18,8 +18,9 @@ clearance row of the full NLP holds at it:
 2. every clearance row is evaluated at the result; when none is violated (by more than
    IPOPT's constraint tolerance), the result satisfies the full NLP, and since the rows that
    were left out hold there it is a KKT point of the full NLP as well: done;
-   The pairs left out are checked along the whole trajectory as well (exact distances at
-   every sample): a pair closer than the safety distance plus half the NLP margin there,
+   The pairs left out are checked along the whole trajectory as well (bodies/sweep.py:
+   the pairs an exact check of every sample finds, exact distances only where needed): a
+   pair closer than the safety distance plus half the NLP margin there,
    e.g. two links that passed through each other between keypoints while no row bounded
    them, joins the active set as in 3.
 3. otherwise every row (pair, or body and obstacle part) that comes within
@@ -53,6 +54,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..bodies import frames_at
+from ..bodies.sweep import pairs_below
 from .clearance import NLP_MARGIN_M
 from .ik import trajectory_ik
 from .nlp import Loop2Problem
@@ -77,16 +80,16 @@ class Run:
 def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
     """Labels of the pairs closer than the safety distance plus half the NLP margin on any
     sample of the whole trajectory at x (empty when the inverse kinematics fails there: the
-    candidate's check reports that)."""
+    candidate's check reports that). Exact clearances only where the answer needs them
+    (bodies/sweep.py: the same set as from every sample's exact values)."""
     rho, _, kq, kqd, kqdd = problem.unpack(x)
     rho = np.clip(rho, problem.rho_lo, problem.rho_hi)  # as the candidate's
     q = trajectory_ik(problem, kin, rho, kq, kqd, kqdd)[0]
     if not np.all(np.isfinite(q)):
         return set()
     bound = problem.environment.safety_distance_m + NLP_MARGIN_M / 2
-    cl = problem.clearances(q, rho, below=bound)
-    low = cl.minimum() < bound
-    return {label for label, bad in zip(cl.labels, low) if bad}
+    a, b = problem.bodies.endpoints(*frames_at(problem.model, q, rho))
+    return pairs_below(problem.bodies, a, b, problem.environment, bound)
 
 
 def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = False,

@@ -86,11 +86,78 @@ def _time_weights(t, n_samples):
     return w
 
 
+@dataclass(frozen=True, eq=False)
+class _Precomputed:
+    """What an evaluator derives from the stack and the design space in float64, whatever its
+    dtype (shared by the float32 and float64 evaluators of one problem, `select._retyped`)."""
+
+    aug: np.ndarray                  # 10 n x (n_c + 1)
+    m: np.ndarray                    # n x rows x (n_c + 1): signed torque rows
+    qdd_s: np.ndarray                # n x rows
+    w_s: np.ndarray                  # n x rows
+    gram: np.ndarray                 # 2 x n x n_cc x n_cc (moving, rest)
+    h: np.ndarray
+    q2: np.ndarray
+    gram_out: np.ndarray
+    row_counts: tuple                # (moving, rest) per joint
+    torque_rows: tuple               # (row_of, row_sign), for the accuracy model
+    qd_max: np.ndarray
+    wrench: tuple                    # per tube 4 x N x n_cc (empty without stress)
+
+
+def _precompute(stack, space: DesignSpace, weights, stress: bool) -> _Precomputed:
+    q, qd, qdd = stack.q, stack.qd, stack.qdd
+    n_t, n = q.shape
+    aug = np.column_stack([space.A, space.delta0])          # 10 n x (n_c + 1)
+    phi_c = stack.phi_beta @ (stack.K @ aug)                  # N x n x (n_c + 1)
+    rest = qd == 0
+    sign = np.where(qd < 0, -1.0, 1.0)
+    n_rows = n_t + int(rest.sum(axis=0).max())
+    m = np.zeros((n, n_rows, aug.shape[1]))
+    qdd_s, w_s = np.zeros((n, n_rows)), np.zeros((n, n_rows))
+    n_cc = aug.shape[1]
+    gram = np.zeros((2, n, n_cc, n_cc))                       # moving, rest
+    h, q2 = np.zeros((2, n, n_cc)), np.zeros((2, n))
+    row_of, row_sign = np.zeros((n_t, n), dtype=np.int64), np.ones((n_t, n))
+    row_counts = []                                            # (moving, rest) per joint
+    for j in range(n):
+        mov, rst = np.flatnonzero(~rest[:, j]), np.flatnonzero(rest[:, j])
+        k, r = mov.size, rst.size
+        row_counts.append((k, r))
+        # where sample t of joint j sits in the rows, and its sign (for the accuracy model)
+        row_of[mov, j], row_sign[mov, j] = np.arange(k), sign[mov, j]
+        row_of[rst, j] = k + np.arange(r)
+        # moving rows times sign(qd); rest rows twice, with + and - sign; zero padding
+        m[j, :k] = sign[mov, j, None] * phi_c[mov, j]
+        m[j, k:k + r], m[j, k + r:k + 2 * r] = phi_c[rst, j], -phi_c[rst, j]
+        qdd_s[j, :k] = sign[mov, j] * qdd[mov, j]
+        qdd_s[j, k:k + r], qdd_s[j, k + r:k + 2 * r] = qdd[rst, j], -qdd[rst, j]
+        if weights is not None:
+            w_s[j, :k] = np.abs(qd[mov, j]) * weights[mov]
+        for a, rows in enumerate((slice(0, k), slice(k, k + r))):
+            gram[a, j] = m[j, rows].T @ m[j, rows]
+            h[a, j] = m[j, rows].T @ qdd_s[j, rows]
+            q2[a, j] = qdd_s[j, rows] @ qdd_s[j, rows]
+    wrench = []
+    if stress:
+        for i, rot in zip(space.tube_links, space.tube_rot):
+            w = stack.phi_wrench[:, 6 * i:6 * i + 6, :] @ aug      # N x 6 x (n_c + 1)
+            f, mom = rot @ w[:, :3], rot @ w[:, 3:]                # in the tube frame
+            # axial force, torsion, two bending moments; transverse shear is left out
+            wrench.append(np.stack([f[:, 0], mom[:, 0], mom[:, 1], mom[:, 2]]))  # 4 x N x n_cc
+    return _Precomputed(aug, m, qdd_s, w_s, gram, h, q2, gram.sum(axis=0), tuple(row_counts),
+                        (row_of, row_sign), np.abs(qd).max(axis=0), tuple(wrench))
+
+
 class PopulationEvaluator:
-    """Precomputes the regressors in the design quantities for one stack and design space."""
+    """Precomputes the regressors in the design quantities for one stack and design space.
+
+    shared: an evaluator of the same stack and design space with the same stress and
+    objectives settings (the same problem in another dtype, `select._retyped`): its float64
+    precomputation is reused instead of being derived again (the same arrays)."""
 
     def __init__(self, stack, space: DesignSpace, settings: SelectionSettings,
-                 radius_limits=None):
+                 radius_limits=None, shared: "PopulationEvaluator | None" = None):
         self.space, self.settings = space, settings
         self.radius_limits = radius_limits  # selection/clearance.py, None: no such rows
         self.stress = settings.stress and bool(space.tube_links)
@@ -98,61 +165,30 @@ class PopulationEvaluator:
             raise ConfigError("stress constraints need a regressor stack with wrenches")
         self.need_energy = Objective.ENERGY in settings.objectives
         dtype = np.dtype(settings.dtype)
-        q, qd, qdd = stack.q, stack.qd, stack.qdd
-        n_t, n = q.shape
+        n_t, n = stack.q.shape
         self.n_samples = n_t
         weights = _time_weights(stack.t, n_t)
         if self.need_energy and weights is None:
             raise ConfigError("the energy objective needs the trajectory time samples t")
-        aug = np.column_stack([space.A, space.delta0])          # 10 n x (n_c + 1)
-        phi_c = stack.phi_beta @ (stack.K @ aug)                  # N x n x (n_c + 1)
-        rest = qd == 0
-        sign = np.where(qd < 0, -1.0, 1.0)
-        n_rows = n_t + int(rest.sum(axis=0).max())
-        m = np.zeros((n, n_rows, aug.shape[1]))
-        qdd_s, w_s = np.zeros((n, n_rows)), np.zeros((n, n_rows))
-        n_cc = aug.shape[1]
-        self.gram = np.zeros((2, n, n_cc, n_cc))                  # moving, rest
-        self.h, self.q2 = np.zeros((2, n, n_cc)), np.zeros((2, n))
-        row_of, row_sign = np.zeros((n_t, n), dtype=np.int64), np.ones((n_t, n))
-        self.row_counts = []                                       # (moving, rest) per joint
-        for j in range(n):
-            mov, rst = np.flatnonzero(~rest[:, j]), np.flatnonzero(rest[:, j])
-            k, r = mov.size, rst.size
-            self.row_counts.append((k, r))
-            # where sample t of joint j sits in the rows, and its sign (for the accuracy model)
-            row_of[mov, j], row_sign[mov, j] = np.arange(k), sign[mov, j]
-            row_of[rst, j] = k + np.arange(r)
-            # moving rows times sign(qd); rest rows twice, with + and - sign; zero padding
-            m[j, :k] = sign[mov, j, None] * phi_c[mov, j]
-            m[j, k:k + r], m[j, k + r:k + 2 * r] = phi_c[rst, j], -phi_c[rst, j]
-            qdd_s[j, :k] = sign[mov, j] * qdd[mov, j]
-            qdd_s[j, k:k + r], qdd_s[j, k + r:k + 2 * r] = qdd[rst, j], -qdd[rst, j]
-            if weights is not None:
-                w_s[j, :k] = np.abs(qd[mov, j]) * weights[mov]
-            for a, rows in enumerate((slice(0, k), slice(k, k + r))):
-                self.gram[a, j] = m[j, rows].T @ m[j, rows]
-                self.h[a, j] = m[j, rows].T @ qdd_s[j, rows]
-                self.q2[a, j] = qdd_s[j, rows] @ qdd_s[j, rows]
-        self.gram_out = self.gram.sum(axis=0)                     # sums of squares of tau
-        self.n_rows = n_rows
-        self.m = np.ascontiguousarray(m.reshape(n * n_rows, -1), dtype=dtype)
-        self.qdd_s = np.ascontiguousarray(qdd_s[:, :, None], dtype=dtype)
-        self.w_s = w_s.astype(dtype)
-        self.qd_max = np.abs(qd).max(axis=0)
+        if (shared is not None and shared.space is space and shared.stress == self.stress
+                and shared.n_samples == n_t):
+            pre = shared._pre
+        else:
+            pre = _precompute(stack, space, weights, self.stress)
+        self._pre = pre
+        self.gram, self.h, self.q2, self.gram_out = pre.gram, pre.h, pre.q2, pre.gram_out
+        self.row_counts = list(pre.row_counts)
+        self.n_rows = n_rows = pre.m.shape[1]
+        self.m = np.ascontiguousarray(pre.m.reshape(n * n_rows, -1), dtype=dtype)
+        self.qdd_s = np.ascontiguousarray(pre.qdd_s[:, :, None], dtype=dtype)
+        self.w_s = pre.w_s.astype(dtype)
+        self.qd_max = pre.qd_max
         self.dtype = dtype
-        self.wrench = []
-        if self.stress:
-            for i, rot in zip(space.tube_links, space.tube_rot):
-                w = stack.phi_wrench[:, 6 * i:6 * i + 6, :] @ aug      # N x 6 x (n_c + 1)
-                f, mom = rot @ w[:, :3], rot @ w[:, 3:]                # in the tube frame
-                # axial force, torsion, two bending moments; transverse shear is left out
-                comp = np.stack([f[:, 0], mom[:, 0], mom[:, 1], mom[:, 2]])
-                self.wrench.append(np.ascontiguousarray(comp, dtype=dtype))  # 4 x N x n_cc
+        self.wrench = [np.ascontiguousarray(comp, dtype=dtype) for comp in pre.wrench]
         self.accuracy = None
         if settings.accuracy is not None or Objective.DEFLECTION in settings.objectives:
-            self.accuracy = AccuracyEvaluator(stack, space, settings, aug,
-                                              torque_rows=(row_of, row_sign))
+            self.accuracy = AccuracyEvaluator(stack, space, settings, pre.aug,
+                                              torque_rows=pre.torque_rows)
         self.names = constraint_names(space, self.stress)
         if radius_limits is not None:
             self.names = self.names + radius_limits.names
@@ -165,6 +201,9 @@ class PopulationEvaluator:
             raise ValueError(f"designs must be (P, {self.space.n_genes}) integer genes")
         step = self.settings.chunk
         blocks = [X[a:a + step] for a in range(0, X.shape[0], step)]
+        if len(blocks) == 1:  # the parts as they are (a concatenation would copy them)
+            mass, energy, g, deflection = self._block(blocks[0])
+            return Evaluation(mass, energy, g, self.names, deflection)
         if self.settings.threads > 1 and len(blocks) > 1:
             with ThreadPoolExecutor(self.settings.threads) as pool:
                 parts = list(pool.map(self._block, blocks))
@@ -212,9 +251,8 @@ class PopulationEvaluator:
 
     def _torque_compiled(self, lib, c, jr):
         from .kernel import torque_pass
-        tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(
-            lib, self._compiled_rows[0], c.astype(self.dtype), jr.astype(self.dtype),
-            self.need_energy)
+        tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(  # c, jr rounded to float32 there
+            lib, self._compiled_rows[0], c, jr, self.need_energy)
         return (np.maximum(tmax, -tmin), np.maximum(mx, 0), np.maximum(-mn, 0),
                 ss_pos.astype(np.float64), pos_w)
 
@@ -267,10 +305,14 @@ class PopulationEvaluator:
         if self.stress:
             limit = sp.yield_pa / self.settings.safety_factor
             vm = np.empty((len(self.wrench), p))
+            area, w_bend = tubes["area"], tubes["w_bend"]
             for t, comp in enumerate(self.wrench):
-                vm[t] = _von_mises_peak(comp, c, tubes["area"][t], tubes["w_bend"][t],
-                                        self.dtype,
-                                        None if lib is None else (lib, stress_rows[t]))
+                if lib is None:
+                    vm[t] = _von_mises_peak(comp, c, area[t], w_bend[t], self.dtype)
+                else:  # _von_mises_peak's compiled chain, only c's rows the tube uses scaled
+                    from .kernel import stress_peaks
+                    vm[t] = np.sqrt(stress_peaks(lib, stress_rows[t], c, area[t],
+                                                 w_bend[t]).astype(np.float64))
             g = np.hstack([g, (vm / limit - 1).T])
         if self.radius_limits is not None:
             lim = self.radius_limits

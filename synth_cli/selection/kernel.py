@@ -194,7 +194,8 @@ W = 16  # the kernel's register block (designs)
 
 
 def _padded(a, p_pad):
-    """a (rows, P) as float32 C-contiguous with the columns padded by zeros to p_pad."""
+    """a (rows, P) as float32 C-contiguous with the columns padded by zeros to p_pad (a
+    float64 a is rounded to float32 as `astype` does)."""
     out = np.zeros((a.shape[0], p_pad), dtype=np.float32)
     out[:, :a.shape[1]] = a
     return out
@@ -229,6 +230,10 @@ class TorqueRows:
         self.qdd = np.ascontiguousarray(np.concatenate(q), dtype=np.float32)
         self.w = np.ascontiguousarray(np.concatenate(ws), dtype=np.float32)
         self.buf_rows = int(self.n_rest.max()) if n else 0
+        # the fixed arrays' addresses, taken once (they live as long as this object)
+        self.ptrs = tuple(_ptr(a) for a in (self.n_mov, self.n_rest, self.n_col, self.cols,
+                                            self.m))
+        self.qdd_ptr, self.w_ptr = _ptr(self.qdd), _ptr(self.w)
 
 
 class StressRows:
@@ -240,6 +245,9 @@ class StressRows:
         self.n_samples = comp.shape[1]
         self.comp = np.ascontiguousarray(comp[:, :, self.cols].transpose(1, 0, 2),
                                          dtype=np.float32)
+        # the kernel's column list when the scaled c holds only the rows in `cols`
+        self.local = np.arange(self.cols.size, dtype=np.int64)
+        self.local_ptr, self.comp_ptr = _ptr(self.local), _ptr(self.comp)
 
 
 def _ptr(a):
@@ -248,15 +256,16 @@ def _ptr(a):
 
 def torque_pass(lib, rows: TorqueRows, c, jr, energy: bool = True):
     """(max tau, min tau, max tau2, min tau2, sum pos^2, sum pos w), each n x P float32, of
-    loop 3's torque rows times c (nc x P) (see the module docstring)."""
+    loop 3's torque rows times c (nc x P) (see the module docstring); c and jr (n x P) are
+    rounded to float32 (`_padded`) when they are float64."""
     p = c.shape[1]
     p_pad = -(-p // W) * W
     out = np.empty((6, rows.n, p_pad), dtype=np.float32)
     buf = np.empty(max(1, rows.buf_rows) * W, dtype=np.float32)
     c, jr = _padded(c, p_pad), _padded(jr, p_pad)
-    lib.loop3_torque(rows.n, p_pad, _ptr(rows.n_mov), _ptr(rows.n_rest), _ptr(rows.n_col),
-                     _ptr(rows.cols), _ptr(rows.m), _ptr(c), _ptr(rows.qdd),
-                     _ptr(rows.w) if energy else None, _ptr(jr), _ptr(out), _ptr(buf))
+    lib.loop3_torque(rows.n, p_pad, *rows.ptrs, c.ctypes.data, rows.qdd_ptr,
+                     rows.w_ptr if energy else None, jr.ctypes.data, out.ctypes.data,
+                     buf.ctypes.data)
     return out[:, :, :p]
 
 
@@ -272,12 +281,32 @@ def stress_pass(lib, rows: StressRows, ca, ct, cb):
     return best[:p]
 
 
+def stress_peaks(lib, rows: StressRows, c, area, w_bend):
+    """`stress_pass` of c (nc x P, float64) scaled by the section (area, w_bend: P) as
+    `evaluate._von_mises_peak` scales it, only the rows of c the tube's components use
+    scaled and rounded to float32 (the others never enter a sum)."""
+    p = c.shape[1]
+    p_pad = -(-p // W) * W
+    used = c[rows.cols]
+    scaled = np.zeros((3, used.shape[0], p_pad), dtype=np.float32)
+    scaled[0, :, :p] = used / area
+    scaled[1, :, :p] = used * (np.sqrt(3.0) / (2 * w_bend))
+    scaled[2, :, :p] = used / w_bend
+    best = np.empty(p_pad, dtype=np.float32)
+    work = np.empty(4 * W, dtype=np.float32)
+    ptr = scaled.ctypes.data
+    step = scaled.strides[0]
+    lib.loop3_stress(rows.n_samples, p_pad, rows.cols.size, rows.local_ptr, rows.comp_ptr,
+                     ptr, ptr + step, ptr + 2 * step, best.ctypes.data, work.ctypes.data)
+    return best[:p]
+
+
 def quadratic_forms(lib, c, grams):
     """c_p^T g c_p (m x P, float64) for grams (m, nc, nc) and c (nc, P): numpy's einsum
     ("ip,jik,kp->jp", optimize=True) to the bit where its path is one contraction."""
     c = np.ascontiguousarray(c, dtype=np.float64)
     grams = np.ascontiguousarray(grams, dtype=np.float64)
     out = np.empty((grams.shape[0], c.shape[1]))
-    lib.loop3_quadratic(grams.shape[0], c.shape[0], c.shape[1], _ptr(c), _ptr(grams),
-                        _ptr(out))
+    lib.loop3_quadratic(grams.shape[0], c.shape[0], c.shape[1], c.ctypes.data,
+                        grams.ctypes.data, out.ctypes.data)
     return out

@@ -108,11 +108,13 @@ def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | 
 
 
 def _retyped(problem: DesignProblem, stack, dtype: str) -> DesignProblem:
-    """The same design problem evaluated in another dtype: the design space and the clearance
-    rows are shared (they do not depend on the dtype), the evaluator is built again."""
+    """The same design problem evaluated in another dtype: the design space, the clearance
+    rows and the evaluator's float64 precomputation are shared (they do not depend on the
+    dtype), the evaluator's arrays are cast again."""
     settings = replace(problem.settings, dtype=dtype)
     return DesignProblem(problem.space, PopulationEvaluator(
-        stack, problem.space, settings, problem.evaluate.radius_limits), settings)
+        stack, problem.space, settings, problem.evaluate.radius_limits,
+        shared=problem.evaluate), settings)
 
 
 def _payload(payload) -> Payload:

@@ -82,31 +82,41 @@ class DesignSpace:
         cat = self.catalogs
         return _motor_table(cat), _gear_table(cat), _linear_table(cat)
 
+    @cached_property
+    def _joint_tables(self):
+        """The catalog columns `drive_properties` and `housings` read, as two tables indexed
+        by part for all joints at once: motors (7 + 2 rows: j, mass, s_perp, s_ax, t_peak,
+        t_rated, w, diameter, length), and the gears followed by the linear drives (9 + 2
+        rows: ratio, eta, j_in, mass, s_perp, s_ax, in_w, peak, rated, diameter, length),
+        with each joint's offset into the second (0 for a revolute joint, the number of
+        gears for a prismatic one). The values are the `_tables` ones."""
+        m, g, lin = self._tables
+        mkeys = ("j", "mass", "s_perp", "s_ax", "t_peak", "t_rated", "w", "diameter", "length")
+        tkeys = ("ratio", "eta", "j_in", "mass", "s_perp", "s_ax", "in_w", "peak", "rated",
+                 "diameter", "length")
+        motors = np.stack([np.asarray(m[k], dtype=float) for k in mkeys])
+        trans = np.concatenate([np.stack([np.asarray(tab[k], dtype=float) for k in tkeys])
+                                for tab in (g, lin)], axis=1)
+        n_gears = np.asarray(g["ratio"]).size
+        offset = np.array([0 if t is JointType.R else n_gears for t in self.types],
+                          dtype=np.int64)
+        return motors, trans, offset[:, None]
+
     # -- component properties for a population X (P x n_genes) -----------------------------
     def drive_properties(self, X) -> dict[str, np.ndarray]:
-        """Per joint and design (n x P): ratio, efficiency, reflected inertia, masses, limits."""
+        """Per joint and design (n x P): ratio, efficiency, reflected inertia, masses, limits.
+
+        One gather per table for all joints (`_joint_tables`); the sums and products are the
+        per-joint ones (`tests/test_selection_space.py` keeps the loop over the joints)."""
         X = np.asarray(X)
-        mot = X[:, 0:2 * self.n:2].T
-        tr = X[:, 1:2 * self.n:2].T
-        m, g, lin = self._tables
-        out = {k: np.empty(mot.shape) for k in
-               ("ratio", "eta", "j_in", "mass", "t_peak", "t_rated", "w_max", "in_w_max",
-                "out_peak", "out_rated", "out_v_max", "s_perp", "s_ax", "motor_mass",
-                "transmission_mass")}
-        for j in range(self.n):
-            tab = g if self.types[j] is JointType.R else lin
-            k, t = mot[j], tr[j]
-            out["ratio"][j] = tab["ratio"][t]
-            out["eta"][j] = tab["eta"][t]
-            out["j_in"][j] = m["j"][k] + tab["j_in"][t]
-            out["mass"][j] = m["mass"][k] + tab["mass"][t]
-            out["motor_mass"][j], out["transmission_mass"][j] = m["mass"][k], tab["mass"][t]
-            out["s_perp"][j] = m["s_perp"][k] + tab["s_perp"][t]
-            out["s_ax"][j] = m["s_ax"][k] + tab["s_ax"][t]
-            out["t_peak"][j], out["t_rated"][j], out["w_max"][j] = (m["t_peak"][k],
-                                                                    m["t_rated"][k], m["w"][k])
-            out["in_w_max"][j] = tab["in_w"][t]
-            out["out_peak"][j], out["out_rated"][j] = tab["peak"][t], tab["rated"][t]
+        motors, trans, offset = self._joint_tables
+        mt = motors[:7, X[:, 0:2 * self.n:2].T]            # 7 x n x P
+        tt = trans[:9, X[:, 1:2 * self.n:2].T + offset]     # 9 x n x P
+        out = {"ratio": tt[0], "eta": tt[1], "j_in": mt[0] + tt[2], "mass": mt[1] + tt[3],
+               "t_peak": mt[4], "t_rated": mt[5], "w_max": mt[6], "in_w_max": tt[6],
+               "out_peak": tt[7], "out_rated": tt[8], "out_v_max": np.empty(mt.shape[1:]),
+               "s_perp": mt[2] + tt[4], "s_ax": mt[3] + tt[5], "motor_mass": mt[1],
+               "transmission_mass": tt[3]}
         out["j_reflected"] = out["ratio"] ** 2 * out["j_in"]
         return out
 
@@ -116,14 +126,10 @@ class DesignSpace:
         O_j along z_j, lie in the cylinder of radius max(D_motor, D_trans) / 2 and length
         max(L_motor, L_trans) (the drive body of `bodies:`, `pipeline.bodies.selected_sizes`)."""
         X = np.asarray(X)
-        mot, tr = X[:, 0:2 * self.n:2].T, X[:, 1:2 * self.n:2].T
-        m, g, lin = self._tables
-        radius, length = np.empty(mot.shape), np.empty(mot.shape)
-        for j in range(self.n):
-            tab = g if self.types[j] is JointType.R else lin
-            radius[j] = np.maximum(m["diameter"][mot[j]], tab["diameter"][tr[j]]) / 2
-            length[j] = np.maximum(m["length"][mot[j]], tab["length"][tr[j]])
-        return radius, length
+        motors, trans, offset = self._joint_tables
+        mt = motors[7:, X[:, 0:2 * self.n:2].T]             # diameter, length: 2 x n x P
+        tt = trans[9:, X[:, 1:2 * self.n:2].T + offset]
+        return np.maximum(mt[0], tt[0]) / 2, np.maximum(mt[1], tt[1])
 
     def housing_lengths(self, j: int) -> np.ndarray:
         """The distinct envelope lengths (`housings`) joint j (0-based) can have, sorted."""
@@ -131,17 +137,22 @@ class DesignSpace:
         tab = g if self.types[j] is JointType.R else lin
         return np.unique(np.maximum(m["length"][:, None], tab["length"][None, :]))
 
+    @cached_property
+    def _tube_tables(self):
+        """(outer diameters, wall thicknesses, tube lengths per tube) as arrays, built once."""
+        return (np.asarray(self.catalogs.tubes.outer_diameters_m),
+                np.asarray(self.catalogs.tubes.wall_thicknesses_m),
+                np.array([self.geometry.tube_length(i) for i in self.tube_links]))
+
     def tube_properties(self, X) -> dict[str, np.ndarray]:
         """Per tube and design (n_tubes x P): radii, mass, area, section moduli."""
         X = np.asarray(X)
         off = 2 * self.n
-        ods = np.asarray(self.catalogs.tubes.outer_diameters_m)
-        walls = np.asarray(self.catalogs.tubes.wall_thicknesses_m)
+        ods, walls, lengths = self._tube_tables
         big_r = ods[X[:, off::2].T] / 2 if self.tube_links else np.zeros((0, X.shape[0]))
         wall = walls[X[:, off + 1::2].T] if self.tube_links else np.zeros((0, X.shape[0]))
         small_r = big_r - wall
         area = np.pi * (big_r**2 - small_r**2)
-        lengths = np.array([self.geometry.tube_length(i) for i in self.tube_links])
         mass = self.density_kg_m3 * area * lengths[:, None] if self.tube_links else area
         w_bend = np.pi * (big_r**4 - small_r**4) / (4 * np.where(big_r > 0, big_r, 1))
         return {"R": big_r, "r": small_r, "area": area, "mass": mass, "w_bend": w_bend,

@@ -25,7 +25,8 @@ def job_task(task_text: str, task_path: str):
 
     from ..task import parse_task
 
-    return parse_task(yaml.safe_load(task_text), Path(task_path))
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # the same objects, libyaml's speed
+    return parse_task(yaml.load(task_text, Loader=loader), Path(task_path))  # noqa: S506
 
 
 def warm_up(task_text: str, task_path: str) -> None:

@@ -6,6 +6,7 @@ of c only, the evaluator's float64 precomputation shared between dtypes."""
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Callable
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from synth_cli.chain import JointType
 from synth_cli.regressors.stack import compute_stack
 from synth_cli.selection import Payload, SelectionSettings, design_problem
 from synth_cli.selection.evaluate import PopulationEvaluator
+from synth_cli.selection.ga import GAProgress, GAResult, _keys, _mutate, _rank, run_ga
 from synth_cli.selection.kernel import StressRows, kernel, stress_pass, stress_peaks
 from synth_cli.selection.select import _retyped
 
@@ -167,3 +169,94 @@ def test_retyped_evaluator_equals_a_fresh_one(cat, seed):
     # and the float32 one is the one a fresh build gives
     f32 = PopulationEvaluator(stack, pr.space, pr.settings, pr.evaluate.radius_limits)
     np.testing.assert_array_equal(pr.evaluate(X).G, f32(X).G)
+
+
+# run_ga of main 029cd38 (the duplicate check through a generator and np.fromiter)
+def _run_ga_first(evaluate: Callable, upper, rng: np.random.Generator, *, population: int = 100,
+           generations: int = 100, stall_generations: int = 25, crossover_rate: float = 0.9,
+           mutation_rate: float | None = None, initial=None,
+           callback: Callable[[GAProgress], None] | None = None) -> GAResult:
+    """evaluate(X) -> (f (P,), cv (P,)), X integer (P, n_genes) with 0 <= X < upper."""
+    upper = np.asarray(upper, dtype=np.int64)
+    free = upper > 1
+    n_genes = upper.size
+    rate = mutation_rate if mutation_rate is not None else 1.0 / max(1, int(free.sum()))
+    X = rng.integers(0, upper, size=(population, n_genes))
+    if initial is not None:
+        init = np.atleast_2d(np.asarray(initial, dtype=np.int64))[:population]
+        X[:len(init)] = init
+    f, cv = evaluate(X)
+    n_eval = population
+    order = _rank(f, cv)
+    X, f, cv = X[order], f[order], cv[order]
+    history, best, stall, gen = [], (cv[0], f[0]), 0, 0
+    for gen in range(1, generations + 1):
+        a, b = rng.integers(0, population, size=(2, population))
+        parents = X[np.minimum(a, b)]                   # ranked population: lower index wins
+        mates = parents[rng.permutation(population)]
+        cross = (rng.random(population) < crossover_rate)[:, None] & \
+            (rng.random(X.shape) < 0.5)
+        kids = _mutate(np.where(cross, mates, parents), upper, rate, rng)
+        seen = set(_keys(X))
+        for _ in range(5):                              # re-mutate duplicates
+            batch = set()
+            # in the population or an earlier kid (a kid in the population need not join
+            # the batch: its later copies are in the population too)
+            dup = np.fromiter((k in seen or k in batch or batch.add(k) for k in _keys(kids)),
+                              dtype=bool, count=population)
+            if not dup.any():
+                break
+            kids[dup] = _mutate(kids[dup], upper, max(rate, 1.0 / n_genes), rng)
+            forced = rng.integers(0, n_genes, size=int(dup.sum()))
+            rows = np.flatnonzero(dup)
+            kids[rows, forced] = rng.integers(0, upper[forced])
+        fk, cvk = evaluate(kids)
+        n_eval += population
+        X = np.vstack([X, kids])
+        f, cv = np.concatenate([f, fk]), np.concatenate([cv, cvk])
+        order = _rank(f, cv)[:population]
+        X, f, cv = X[order], f[order], cv[order]
+        now = (cv[0], f[0])
+        stall = 0 if now < best else stall + 1
+        best = min(best, now)
+        progress = GAProgress(gen, n_eval, float(f[0]) if cv[0] == 0 else float("inf"),
+                              float(cv[0]))
+        history.append(progress)
+        if callback is not None:
+            callback(progress)
+        if stall >= stall_generations:
+            break
+    return GAResult(X, f, cv, gen, n_eval, tuple(history))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_ga_takes_the_first_written_path(seed):
+    upper = np.array([15, 39, 15, 39, 3, 8, 5, 8, 5, 1])
+    w = np.random.default_rng(seed).uniform(0.5, 2, upper.size)
+
+    def evaluate(X):                                  # duplicates are frequent: few optima
+        f = np.round((X * w).sum(axis=1) / 4) + 0.1 * (X[:, 0] % 3)
+        return f, np.maximum(0, 20 - (X[:, 1] + X[:, 3])) * 0.01
+
+    runs = []
+    for ga in (run_ga, _run_ga_first):
+        rng = np.random.default_rng(seed + 100)
+        runs.append((ga(evaluate, upper, rng, population=60, generations=80,
+                        stall_generations=20), rng.bit_generator.state))
+    (a, sa), (b, sb) = runs
+    assert (a.generations, a.n_evaluations, a.history) == (b.generations, b.n_evaluations,
+                                                           b.history)
+    for k in ("X", "f", "cv"):
+        np.testing.assert_array_equal(getattr(a, k), getattr(b, k))
+    assert sa == sb
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_quantities_with_the_row_of_ones_equal_stacking_them(cat, seed):
+    pr, _, rng = _problem(cat, seed + 60, n_t=10)
+    sp = pr.space
+    for p in (1, 9, 100):
+        X = rng.integers(0, sp.upper, size=(p, sp.n_genes))
+        d, t = sp.drive_properties(X), sp.tube_properties(X)
+        ref = np.vstack([sp.quantities(X, d, t), np.ones((1, p))])
+        np.testing.assert_array_equal(sp.quantities_and_one(X, d, t), ref)

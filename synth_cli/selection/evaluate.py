@@ -275,7 +275,7 @@ class PopulationEvaluator:
         sp, n_t = self.space, self.n_samples
         n, p = sp.n, X.shape[0]
         drives, tubes = sp.drive_properties(X), sp.tube_properties(X)
-        c = np.vstack([sp.quantities(X, drives, tubes), np.ones((1, p))])
+        c = sp.quantities_and_one(X, drives, tubes)
         r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
         lib = self._kernel() if p > 1 else None  # one design: numpy's matrix-vector sums
         stress_rows = self._compiled_rows[1] if lib is not None else None

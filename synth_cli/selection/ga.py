@@ -86,8 +86,8 @@ def run_ga(evaluate: Callable, upper, rng: np.random.Generator, *, population: i
             batch = set()
             # in the population or an earlier kid (a kid in the population need not join
             # the batch: its later copies are in the population too)
-            dup = np.fromiter((k in seen or k in batch or batch.add(k) for k in _keys(kids)),
-                              dtype=bool, count=population)
+            dup = np.array([k in seen or k in batch or batch.add(k) for k in _keys(kids)],
+                           dtype=bool)
             if not dup.any():
                 break
             kids[dup] = _mutate(kids[dup], upper, max(rate, 1.0 / n_genes), rng)

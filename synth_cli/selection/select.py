@@ -64,7 +64,9 @@ class DesignProblem:
 
     def objective_and_violation(self, X):
         e = self.evaluate(X)
-        return e.objectives(self.settings.objectives)[:, 0], e.cv
+        first = {Objective.MASS: e.mass_kg, Objective.ENERGY: e.energy_j,
+                 Objective.DEFLECTION: e.deflection_m}[self.settings.objectives[0]]
+        return first, e.cv   # e.objectives(...)[:, 0]: the same values
 
     def describe(self, X, evaluation: Evaluation | None = None) -> list[Design]:
         X = np.atleast_2d(np.asarray(X, dtype=np.int64))

@@ -171,6 +171,20 @@ class DesignSpace:
             parts.append(np.stack([tubes["mass"], s], axis=1).reshape(-1, tubes["mass"].shape[1]))
         return np.concatenate(parts, axis=0)
 
+    def quantities_and_one(self, X, drives, tubes) -> np.ndarray:
+        """`quantities` with a row of ones below (n_c + 1 x P), written in place: the same
+        values as stacking them."""
+        p = drives["mass"].shape[1]
+        k = 3 * (self.n - 1)
+        c = np.empty((self.n_c + 1, p))
+        c[0:k:3], c[1:k:3], c[2:k:3] = (drives["mass"][1:], drives["s_perp"][1:],
+                                        drives["s_ax"][1:])
+        if self.tube_links:
+            c[k:self.n_c:2] = tubes["mass"]
+            c[k + 1:self.n_c:2] = tubes["mass"] * (tubes["R"] ** 2 + tubes["r"] ** 2)
+        c[self.n_c] = 1.0
+        return c
+
     def delta(self, X) -> np.ndarray:
         """delta (10 n x P) of each design (drives, tubes, payload, extra)."""
         return self.delta0[:, None] + self.A @ self.quantities(X)

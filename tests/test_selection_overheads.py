@@ -47,7 +47,7 @@ def _drive_properties_loop(space, X):
     m, g, lin = space._tables
     out = {k: np.empty(mot.shape) for k in
            ("ratio", "eta", "j_in", "mass", "t_peak", "t_rated", "w_max", "in_w_max",
-            "out_peak", "out_rated", "out_v_max", "s_perp", "s_ax", "motor_mass",
+            "out_peak", "out_rated", "s_perp", "s_ax", "motor_mass",
             "transmission_mass")}
     for j in range(space.n):
         tab = g if space.types[j] is JointType.R else lin
@@ -111,9 +111,8 @@ def test_design_space_gathers_equal_the_per_joint_loops(cat, seed):
         got, ref = sp.drive_properties(X), _drive_properties_loop(sp, X)
         assert list(got) == list(ref)
         for k in ref:
-            if k != "out_v_max":                      # never filled (np.empty) in either
-                np.testing.assert_array_equal(got[k], ref[k], err_msg=k)
-                assert got[k].dtype == ref[k].dtype and got[k].shape == ref[k].shape
+            np.testing.assert_array_equal(got[k], ref[k], err_msg=k)
+            assert got[k].dtype == ref[k].dtype and got[k].shape == ref[k].shape
         for a, b in zip(sp.housings(X), _housings_loop(sp, X)):
             np.testing.assert_array_equal(a, b)
         got, ref = sp.tube_properties(X), _tube_properties_first(sp, X)

@@ -107,14 +107,14 @@ class DesignSpace:
         """Per joint and design (n x P): ratio, efficiency, reflected inertia, masses, limits.
 
         One gather per table for all joints (`_joint_tables`); the sums and products are the
-        per-joint ones (`tests/test_selection_space.py` keeps the loop over the joints)."""
+        per-joint ones (`tests/test_selection_overheads.py` keeps the loop over the joints)."""
         X = np.asarray(X)
         motors, trans, offset = self._joint_tables
         mt = motors[:7, X[:, 0:2 * self.n:2].T]            # 7 x n x P
         tt = trans[:9, X[:, 1:2 * self.n:2].T + offset]     # 9 x n x P
         out = {"ratio": tt[0], "eta": tt[1], "j_in": mt[0] + tt[2], "mass": mt[1] + tt[3],
                "t_peak": mt[4], "t_rated": mt[5], "w_max": mt[6], "in_w_max": tt[6],
-               "out_peak": tt[7], "out_rated": tt[8], "out_v_max": np.empty(mt.shape[1:]),
+               "out_peak": tt[7], "out_rated": tt[8],
                "s_perp": mt[2] + tt[4], "s_ax": mt[3] + tt[5], "motor_mass": mt[1],
                "transmission_mass": tt[3]}
         out["j_reflected"] = out["ratio"] ** 2 * out["j_in"]

@@ -54,3 +54,28 @@ def test_frames_at_equals_the_mapped_forward_kinematics():
                 f0 = np.asarray(f0).reshape(4, count, chain.n + 1, 4).transpose(1, 2, 0, 3)
                 e0 = np.asarray(e0).reshape(4, count, 4).transpose(1, 0, 2)
                 assert np.array_equal(fr, f0) and np.array_equal(ee, e0)
+
+
+def test_endpoints_equal_the_einsum_of_the_frames_bit_for_bit():
+    """`RobotBodies.endpoints` sums R p + t term by term; the same values as the einsum it
+    replaced (numpy's einsum on these operands adds the three products in order)."""
+    def reference(bodies, frames, t_ee):
+        allf = np.concatenate([np.asarray(frames, float), np.asarray(t_ee, float)[:, None]],
+                              axis=1)
+
+        def place(fi, pts):
+            f = allf[:, fi]
+            return np.einsum("sbij,bj->sbi", f[..., :3, :3], pts) + f[..., :3, 3]
+        pa = np.array([b.point_a for b in bodies.bodies]).reshape(-1, 3)
+        pb = np.array([b.point_b for b in bodies.bodies]).reshape(-1, 3)
+        return (place([b.frame_a for b in bodies.bodies], pa),
+                place([b.frame_b for b in bodies.bodies], pb))
+    for seed in range(12):
+        rng = np.random.default_rng(400 + seed)
+        chain, rho = random_chain(rng)
+        bodies = RobotBodies(chain, _settings(rng), payload_com_m=rng.uniform(-0.1, 0.1, 3))
+        model = build_model(chain)
+        for count in (1, 2, 7, 64, 1000):
+            fr = frames_at(model, rng.uniform(-math.pi, math.pi, (count, chain.n)), rho)
+            for got, ref in zip(bodies.endpoints(*fr), reference(bodies, *fr)):
+                assert got.shape == ref.shape and np.array_equal(got, ref)

@@ -157,7 +157,12 @@ class RobotBodies:
 
         def place(fi, pts):
             f = allf[:, fi]  # (S, nb, 4, 4)
-            return np.einsum("sbij,bj->sbi", f[..., :3, :3], pts) + f[..., :3, 3]
+            r = f[..., :3, :3]
+            # R p + t term by term: the values of einsum("sbij,bj->sbi", r, pts) + t bit for
+            # bit (numpy adds the three products in order for this layout; tested), in a
+            # third of its time (the active set's and the starts' checks call this often)
+            return (r[..., 0] * pts[:, 0, None] + r[..., 1] * pts[:, 1, None]
+                    + r[..., 2] * pts[:, 2, None]) + f[..., :3, 3]
         fa = [b.frame_a for b in self.bodies]
         fb = [b.frame_b for b in self.bodies]
         pa = np.array([b.point_a for b in self.bodies]).reshape(-1, 3)

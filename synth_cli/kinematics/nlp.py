@@ -557,7 +557,7 @@ class Loop2Problem:
             unit = self.plane_unit_of_row
             planes = tuple(sorted({int(unit[c]) for c in key[0] if unit[c] >= 0}))
             rows = tuple(c for c in key[0] if unit[c] < 0)
-            solver, _, lbg, ubg = self._build(rows, planes)
+            solver, _, lbg, ubg = self._build(rows, planes, terms=False)
             if warm:
                 spec, opts = self._specs[(rows, planes) if planes else rows]
                 solver = ca.nlpsol(f"loop2_{self.structure.name}_rows_warm", "ipopt", spec,
@@ -628,10 +628,23 @@ class Loop2Problem:
         """Indices in the NLP's x of keypoint k's [z, w] (w: nw plane variables)."""
         return np.concatenate([self._columns(k), self.nx + nw * k + np.arange(nw)])
 
-    def _build(self, which: tuple[int, ...] | None, planes: tuple[int, ...] = ()):
+    @cached_property
+    def _head(self) -> ca.Function:
+        """rho -> the objective's terms in rho alone (size, condition), their gradient and
+        the triangle of their Hessian: the same in every NLP of the problem."""
+        rho_sx = ca.SX.sym("rho", self.chain.n_rho)
+        f0 = self.task.objective.size * self._size(rho_sx) / self.length_m
+        if self.task.objective.condition:
+            f0 -= self.task.objective.condition
+        return ca.Function("head", [rho_sx], [f0, ca.gradient(f0, rho_sx),
+                                               ca.triu(ca.hessian(f0, rho_sx)[0])])
+
+    def _build(self, which: tuple[int, ...] | None, planes: tuple[int, ...] = (),
+               terms: bool = True):
         """The NLP with the clearance rows `which` of every keypoint (None: all, (): none)
         and the separating planes of the self-collision rows `planes` (`nlp_rows`); its x is
-        x (nx) followed by the planes' variables, keypoint-major."""
+        x (nx) followed by the planes' variables, keypoint-major. `terms`: also the
+        objective-terms function (None without: `nlp_rows` does not return it)."""
         n, m, nr = self.n, self.m, self.chain.n_rho
         nrc, loc = nr + n, self._kernels
         neq = loc["g"].numel_out(0) - 2
@@ -663,13 +676,7 @@ class Loop2Problem:
                                                        plane_cols)
         if plane is not None:
             g = ca.vertcat(g, plane[0])
-        rho_sx = ca.SX.sym("rho", nr)
-        size_sx = self._size(rho_sx)
-        f0 = self.task.objective.size * size_sx / self.length_m
-        if self.task.objective.condition:
-            f0 -= self.task.objective.condition
-        head = ca.Function("head", [rho_sx], [f0, ca.gradient(f0, rho_sx),
-                                               ca.triu(ca.hessian(f0, rho_sx)[0])])
+        head = self._head
         f_map = loc["f"].map(m, shared, [True, False])
         fk, grad_k = f_map(*args)
         h0, gh0, hh0 = head(x[:nr])
@@ -746,6 +753,8 @@ class Loop2Problem:
         name = f"loop2_{self.structure.name}" + ("" if which is None else "_rows")
         solver = ca.nlpsol(name, "ipopt", spec, opts)
         self._specs[(which, planes) if planes else which] = (spec, opts)
+        if not terms:
+            return solver, None, lbg, ubg
         link_sym = ca.MX.sym("links", 2 * n)
         tau2, qd2, ci = loc["terms"].map(m, shared, [True, True, True])(
             rc, blocks, data, 1.0, link_sym, ca.DM(self.task_inputs))

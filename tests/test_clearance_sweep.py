@@ -7,6 +7,7 @@ anchors); and the motion bound is what makes it so (without it the sets differ).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -22,9 +23,11 @@ def _exhaustive(bodies, a, b, env, bound) -> set:
     return {lab for lab, low in zip(cl.labels, cl.minimum() < bound) if low}
 
 
-def _cases():
+@functools.cache
+def _cases() -> list:
     """(bodies, a, b, env, per-pair exact clearances (S, K)) of random chains moving along
     smooth random joint paths (fast ones: the bodies move centimetres between anchors)."""
+    out = []
     for seed in range(6):
         rng = np.random.default_rng(300 + seed)
         chain, rho = random_chain(rng)
@@ -42,7 +45,8 @@ def _cases():
                                                              + rng.uniform(0, 6, chain.n))
                    for f in (0.5, 1.0, 2.0)))
         a, b = bodies.endpoints(*frames_at(build_model(chain), q, rho))
-        yield bodies, a, b, env, bodies.clearances(a, b, env).values
+        out.append((bodies, a, b, env, bodies.clearances(a, b, env).values))
+    return out
 
 
 def test_pairs_below_equal_the_exhaustive_check():
@@ -71,7 +75,7 @@ def test_without_the_motion_bound_the_sets_differ(monkeypatch):
     """With the bodies' paths between anchors taken as zero (only the anchors' values),
     pairs that come below the bound only between anchors are missed: the bound is needed
     (and this test's cases can tell)."""
-    cases = list(_cases())
+    cases = _cases()
     monkeypatch.setattr(sweep, "_paths", lambda a, b, anchors: np.zeros(
         (np.unique(anchors).size - 1, a.shape[1])))
     missed = 0
@@ -83,7 +87,7 @@ def test_without_the_motion_bound_the_sets_differ(monkeypatch):
 
 
 def test_non_finite_endpoints_as_the_exhaustive_check():
-    bodies, a, b, env, exact = next(_cases())
+    bodies, a, b, env, exact = _cases()[0]
     a = a.copy()
     a[3] = np.nan
     for bound in np.r_[exact.min(axis=0)[:4], 0.01]:

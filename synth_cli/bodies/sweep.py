@@ -4,7 +4,7 @@ only where the answer needs them (the active set's full-trajectory check, loop 2
 `pairs_below(bodies, a, b, env, bound)` returns the same labels as the exhaustive check
 {label k: min over samples of `bodies.clearances(a, b, env, below=bound).values[:, k]
 < bound}; it computes exact values only at every STRIDE-th sample (the anchors, the last
-sample included) and, for the pairs that the anchors do not decide, where they are needed.
+sample included) and inside the intervals between anchors that a bound does not decide.
 
 Why the answer is the same. Every clearance `RobotBodies.clearances` computes is
 1-Lipschitz in each body's axis segment: moving every point of a segment by at most delta
@@ -12,27 +12,32 @@ Why the answer is the same. Every clearance `RobotBodies.clearances` computes is
 max(|da|, |db|)) changes the segment's distance to a fixed set (a box or cylinder obstacle's
 signed distance, a sphere, the floor, the boundary of the installation space) by at most
 delta, and the distance between two segments by at most delta_1 + delta_2 (the distance
-between sets changes by at most the Hausdorff distances moved). So, with D_i(s, t) the
-largest motion of body i's endpoints between samples s and t (measured on the samples'
-endpoints, not assumed from the trajectory), the true clearance at sample s is at least
-clearance(t) - D_i(s, t) - D_k(s, t) for every anchor t (the neighbouring anchors on both
-sides are used). The value at an anchor is the exact one or, where `below` let the check
-skip it (`clearances`: boxes and cylinders), a lower bound of it that is >= the bound: a
-lower bound serves as well. Then, per pair:
+between sets changes by at most the Hausdorff distances moved). Body i's motion between two
+samples is at most its path length P_i, the sum over the steps between neighbouring samples
+of max(|da|, |db|) (measured on the samples' endpoints, not assumed from the trajectory).
+For a sample s between anchors t0 and t1 with values v0, v1 and P = P_i + P_k over [t0, t1]
+(P_k = 0 for the environment), the path from t0 to s is some x in [0, P] and the one from s
+to t1 at most P - x, so the true clearance at s is at least max(v0 - x, v1 - P + x) >=
+min over x in [0, P] = max((v0 + v1 - P) / 2, max(v0, v1) - P). An anchor's value is the
+exact one or, where `below` let the check skip it (`clearances`: boxes and cylinders), a
+lower bound of it that is >= the bound: a lower bound serves as well. Then, per pair:
 - some anchor value below bound - MARGIN_M: the exhaustive check has the same value there
   (the same function of the same endpoints; shapes of the batch move it by rounding at
   most) and reports the pair;
-- the lower bound >= bound + MARGIN_M at every sample: every value the exhaustive check
-  computes there is >= bound (an exact value is the true distance up to rounding; the
-  golden-section minimum of a cylinder is never below it and above it by < 1e-12 m; a value
-  the shortcut bounds is >= bound by construction), so it does not report the pair;
-- otherwise the samples whose lower bound is below bound + MARGIN_M are computed exactly;
-  any value below bound - MARGIN_M reports the pair, all of them >= bound + MARGIN_M rule it
-  out, and in the rare remaining case (a value within MARGIN_M of the bound) the pair's
-  values on every sample are computed exactly as the exhaustive check computes them.
+- every anchor value and every interval's bound >= bound + MARGIN_M: every value the
+  exhaustive check computes there is >= bound (an exact value is the true distance up to
+  rounding; the golden-section minimum of a cylinder is never below it and above it by
+  < 1e-12 m; a value the shortcut bounds is >= bound by construction), so it does not
+  report the pair;
+- otherwise the samples inside the intervals whose bound is below bound + MARGIN_M are
+  computed exactly; any value below bound - MARGIN_M reports the pair, all of them (and all
+  anchors) >= bound + MARGIN_M rule it out, and in the rare remaining case (a value within
+  MARGIN_M of the bound) the pair's values on every sample are computed as the exhaustive
+  check computes them.
 MARGIN_M (1e-9 m) is far above the rounding of metre-sized distances (1e-15 m) and of the
-golden-section search, so the result is the exhaustive check's set. Non-finite values or
-motions decide nothing (comparisons with NaN fail): such a pair is computed in full.
+golden-section search, so the result is the exhaustive check's set. Non-finite values decide
+nothing (comparisons with NaN fail: such a pair is computed in full); non-finite endpoints
+anywhere, or fewer than 3 samples, take the exhaustive check itself.
 """
 
 from __future__ import annotations

@@ -56,3 +56,31 @@ def slow_exit(folder):
 
 def pid_of_worker(arg):
     return os.getpid()
+
+
+WARMED: list[int] = []  # the processes that ran `warm_note` (a forked worker inherits it)
+
+
+def warm_note(folder):
+    """A warm-up: notes the process (in WARMED and a file) and imports `import_probe`, which
+    notes every process that imports it."""
+    import import_probe  # noqa: F401
+
+    WARMED.append(os.getpid())
+    (Path(folder) / f"{os.getpid()}.warm").write_text("")
+
+
+def worker_state(arg):
+    """What a job sees of its worker process: parent, warm-ups, imports, signal handling."""
+    import signal
+    import sys
+
+    names = {signal.SIG_DFL: "SIG_DFL", signal.SIG_IGN: "SIG_IGN",
+             signal.default_int_handler: "default_int"}
+    stops = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
+    return {"pid": os.getpid(), "ppid": os.getppid(), "warmed": list(WARMED),
+            "probe": "import_probe" in sys.modules,
+            "handlers": [names.get(signal.getsignal(s), "python")
+                         for s in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT)],
+            "blocked": sorted(int(s) for s in signal.pthread_sigmask(signal.SIG_BLOCK, [])
+                              & stops)}

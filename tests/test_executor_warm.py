@@ -5,6 +5,7 @@ behind, and the warm-up (the job's imports and the task's catalogs) never raises
 from __future__ import annotations
 
 import multiprocessing
+import os
 from pathlib import Path
 
 import pytest
@@ -26,9 +27,11 @@ def _pids_of_jobs(ex: ProcessExecutor, count: int) -> dict:
         ex.close()
 
 
-def test_started_workers_warm_up_before_their_jobs(tmp_path):
-    out = _pids_of_jobs(ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),))), 6)
-    warmed = {int(p.stem) for p in tmp_path.glob("*.warm")}
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_started_workers_warm_up_before_their_jobs(tmp_path, method):
+    out = _pids_of_jobs(ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),)),
+                                        method=method), 6)
+    warmed = {int(p.stem) for p in tmp_path.glob("*.warm")} - {os.getpid()}  # fork: here too
     # every worker that ran a job had warmed up first (a worker still warming up when the
     # other one had done all jobs is ended by close() before its warm-up finished)
     assert 1 <= len(warmed) <= 2 and set(out.values()) <= warmed
@@ -37,19 +40,23 @@ def test_started_workers_warm_up_before_their_jobs(tmp_path):
 
 def test_close_ends_idle_workers_without_their_teardown(tmp_path):
     """The workers of a finished pool are idle: close() ends them (SIGTERM) and reaps them
-    instead of waiting for their interpreter's teardown (here an atexit hook of 5 s)."""
-    out = _pids_of_jobs(ProcessExecutor(2, warm=(jobs.slow_exit, (str(tmp_path),))), 4)
+    instead of waiting for their interpreter's teardown (here an atexit hook of 5 s; spawned
+    workers: a forked one ends with os._exit, without atexit hooks)."""
+    out = _pids_of_jobs(ProcessExecutor(2, warm=(jobs.slow_exit, (str(tmp_path),)),
+                                        method="spawn"), 4)
     assert len(out) == 4
     assert not multiprocessing.active_children()
     assert not list(tmp_path.glob("*.exited"))         # no worker reached the end of its hook
 
 
-def test_started_and_closed_without_jobs_leaves_no_worker(tmp_path):
-    ex = ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),)))
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_started_and_closed_without_jobs_leaves_no_worker(tmp_path, method):
+    ex = ProcessExecutor(2, warm=(jobs.note_pid, (str(tmp_path),)), method=method)
     ex.start(jobs=1)
     ex.close()
     assert not multiprocessing.active_children()
-    assert len(list(tmp_path.glob("*.warm"))) <= 1     # one worker for one job
+    warmed = {int(p.stem) for p in tmp_path.glob("*.warm")} - {os.getpid()}
+    assert len(warmed) <= 1                            # one worker for one job
 
 
 def test_a_bad_catalog_found_after_the_workers_started(tmp_path):

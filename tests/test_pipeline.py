@@ -322,11 +322,16 @@ def test_plot_writes_pngs(reference, tmp_path):
 
 
 def _worker_pids(parent: int) -> list[int]:
-    """Worker processes of a `synth run --workers N` (spawned children, not the tracker)."""
-    out = subprocess.run(["ps", "-ww", "-o", "pid=,args=", "--ppid", str(parent)],
-                         capture_output=True, text=True).stdout
-    return [int(line.split()[0]) for line in out.splitlines()
-            if "spawn_main" in line and "resource_tracker" not in line]
+    """Worker processes of a `synth run --workers N`: forked children (the parent's command
+    line) or spawned ones (`spawn_main`), not spawn's resource tracker."""
+    def ps(*args):
+        return subprocess.run(["ps", "-ww", "-o", "pid=,args=", *args],
+                              capture_output=True, text=True).stdout.splitlines()
+
+    own = [line.split(None, 1)[1] for line in ps("-p", str(parent)) if len(line.split()) > 1]
+    return [int(line.split()[0]) for line in ps("--ppid", str(parent))
+            if ("spawn_main" in line and "resource_tracker" not in line)
+            or line.split(None, 1)[1:] == own]
 
 
 def test_killed_worker_costs_nothing(reference, tmp_path):

@@ -41,6 +41,10 @@ def _names(value: str | None):
 def run(task, output, workers, scheduler, seed, resume, overwrite, structure_names, cache,
         no_progress):
     """Run the combined structural and dimensional synthesis of TASK."""
+    from ..pipeline.executor import local_workers, single_thread_env
+
+    if local_workers(workers, scheduler) > 1:  # before numpy loads its BLAS: the forked
+        single_thread_env()                    # workers keep this process's one thread
     from ..pipeline.run import Interrupted, RunOptions, WriteFailed, run as run_synthesis
     from ..pipeline.signals import exit_status, stop_on_signals
     from ..progress import bar_factory

@@ -12,6 +12,8 @@ import concurrent.futures as cf
 import logging
 import multiprocessing
 import os
+import signal
+import sys
 import tempfile
 import threading
 import zlib
@@ -24,6 +26,9 @@ from ..errors import ConfigError
 log = logging.getLogger(__name__)
 
 MAX_ATTEMPTS = 2
+START_ENV = "SYNTH_WORKER_START"  # "fork" or "spawn": how local workers start (default: auto)
+START_METHODS = ("fork", "spawn")
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 @dataclass(frozen=True)
@@ -41,20 +46,49 @@ class Outcome:
     attempts: int = 1
 
 
-def _single_thread_env() -> None:
+def single_thread_env() -> None:
+    """One BLAS/OpenMP thread (in a process that has not loaded its BLAS yet)."""
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")
 
 
-def _worker_init(parent: int, warm=None) -> None:
+def _threads() -> int:
+    """This process's threads, C threads included (0: unknown, not Linux)."""
+    try:
+        return len(os.listdir("/proc/self/task"))
+    except OSError:
+        return 0
+
+
+def start_method(requested: str | None = None) -> str:
+    """How new workers start: `requested`, else $SYNTH_WORKER_START, else "fork" on Linux
+    while this process has one thread (a forked worker inherits the imports, the parsed
+    catalogs and a single BLAS thread, and no lock another thread holds), else "spawn"."""
+    requested = requested or os.environ.get(START_ENV) or None
+    if requested is not None:
+        if requested not in START_METHODS or \
+                requested not in multiprocessing.get_all_start_methods():
+            raise ConfigError(f"{START_ENV}: {requested!r} is not a start method here "
+                              f"(expected one of {', '.join(START_METHODS)})")
+        return requested
+    return "fork" if sys.platform.startswith("linux") and _threads() == 1 else "spawn"
+
+
+def _worker_init(parent: int, warm=None, forked: bool = False) -> None:
     """In each pool worker: one BLAS thread, and end with the run even when it is SIGKILLed
     (Linux: the kernel sends SIGKILL to the worker when its parent dies); then `warm`
     ((callable, args) or None: e.g. the imports and input files of the jobs to come; it
-    must not raise, a failing initializer breaks the pool)."""
-    _single_thread_env()
+    must not raise, a failing initializer breaks the pool). A forked worker first gets the
+    default handlers of the stop signals (the parent's would raise `Stopped` here), then
+    the signals that arrived since the fork (blocked in the parent around it)."""
+    if forked:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        signal.signal(signal.SIGHUP, signal.SIG_DFL)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOP_SIGNALS)
+    single_thread_env()
     try:
         import ctypes
-        import signal
 
         libc = ctypes.CDLL(None, use_errno=True)
         libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
@@ -117,32 +151,57 @@ class ProcessExecutor:
     innocent job that ran beside the culprit is not blamed; the others are resubmitted. A job
     whose worker dies twice fails alone.
 
-    `start` spawns the workers before `run` (they start up while the caller goes on); a pool
+    `start` starts the workers before `run` (they start up while the caller goes on); a pool
     whose jobs all finished is shut down without waiting for its workers to exit, `close`
-    ends them."""
+    ends them.
 
-    def __init__(self, workers: int, warm=None):
+    Workers are forked (`start_method`) when this process has a single thread, else spawned
+    (a pool replacing a broken one usually is: the old pool's threads still run). Before the
+    first fork `warm` runs here too, so the forked workers inherit its imports and files."""
+
+    def __init__(self, workers: int, warm=None, method: str | None = None):
         if workers < 1:
             raise ConfigError(f"--workers: must be at least 1, got {workers}")
         self.workers = workers
         self.warm = warm  # (callable, args) run in every worker when it starts, or None
-        _single_thread_env()
-        self._ctx = multiprocessing.get_context("spawn")
+        self.method = method  # None: `start_method()` for each new pool
+        start_method(method)  # a bad $SYNTH_WORKER_START is an error now, not at the pool
+        single_thread_env()
+        self._warmed = False  # `warm` ran in this process
         self._live: cf.ProcessPoolExecutor | None = None
-        self._started = False  # _live was started by `start` and has run no batch yet
+        self._started = 0  # workers of _live started by `start` (it has run no batch yet)
         self._retired: list = []  # (manager thread, workers) of finished pools: idle workers
+        self.methods: list[str] = []  # the start method of every pool so far
 
-    def _pool(self, workers: int):
-        return cf.ProcessPoolExecutor(workers, mp_context=self._ctx, initializer=_worker_init,
-                                      initargs=(os.getpid(), self.warm))
+    def _pool(self, workers: int, launch: int) -> cf.ProcessPoolExecutor:
+        """A pool of `workers`, `launch` of them started now (a forked pool starts all)."""
+        method = start_method(self.method)
+        forked = method == "fork"
+        if forked and self.warm is not None and not self._warmed:
+            self.warm[0](*self.warm[1])
+            self._warmed = True
+        pool = cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(method),
+                                      initializer=_worker_init,
+                                      initargs=(os.getpid(), self.warm, forked))
+        self.methods.append(method)
+        if forked:  # a stop signal during the fork is the parent's, after it
+            old = signal.pthread_sigmask(signal.SIG_BLOCK, _STOP_SIGNALS)
+            try:
+                pool.submit(int)  # forks every worker
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        else:
+            for _ in range(launch):
+                pool.submit(int)  # a pool spawns a worker per submitted item, up to workers
+        return pool
 
     def start(self, jobs: int | None = None) -> None:
-        """Spawn min(workers, jobs) workers now; the first batch of `run` uses them."""
+        """Start min(workers, jobs) workers now; the first batch of `run` uses them."""
         if self._live is not None:
             return
-        self._live, self._started = self._pool(self.workers), True
-        for _ in range(min(self.workers, self.workers if jobs is None else jobs)):
-            self._live.submit(int)  # a pool spawns a worker per submitted item, up to workers
+        count = min(self.workers, self.workers if jobs is None else jobs)
+        if count > 0:
+            self._live, self._started = self._pool(count, count), count
 
     def run(self, jobs: list[Job]) -> Iterator[Outcome]:
         with tempfile.TemporaryDirectory(prefix="synth-jobs-") as folder:
@@ -150,13 +209,13 @@ class ProcessExecutor:
 
     def _batch(self, jobs: list[Job], workers: int, folder: Path, attempts: dict, done: dict):
         """Run jobs on one pool until all finish or the pool breaks; returns crashed keys."""
-        if self._started and workers == self.workers:
+        if self._started and (self._started == workers or self._started >= len(jobs)):
             pool = self._live
         else:
             if self._live is not None:
                 stop_pool(self._live)
-            pool = self._live = self._pool(workers)
-        self._started = False
+            pool = self._live = self._pool(workers, 0)
+        self._started = 0
         futures = {}
         broken = finished = False
         try:
@@ -229,7 +288,7 @@ class ProcessExecutor:
         if self._live is not None:
             stop_pool(self._live)
             self._live = None
-            self._started = False
+            self._started = 0
         while self._retired:
             thread, procs = self._retired.pop()
             _end(procs)
@@ -328,12 +387,20 @@ class DaskExecutor:
         self.client = None
 
 
-def make_executor(workers: int | None, scheduler: str | None, warm=None):
-    """warm: (callable, args) run once in every local worker process when it starts."""
+def local_workers(workers: int | None, scheduler: str | None) -> int:
+    """The local worker processes of a run: 0 on a Dask cluster, 1 in this process."""
     if scheduler:
-        return DaskExecutor(scheduler)
+        return 0
     if workers is None:
         workers = os.cpu_count() or 1
     if workers < 1:
         raise ConfigError(f"--workers: must be at least 1, got {workers}")
-    return InlineExecutor() if workers == 1 else ProcessExecutor(workers, warm)
+    return workers
+
+
+def make_executor(workers: int | None, scheduler: str | None, warm=None):
+    """warm: (callable, args) run once in every local worker process when it starts."""
+    local = local_workers(workers, scheduler)
+    if not local:
+        return DaskExecutor(scheduler)
+    return InlineExecutor() if local == 1 else ProcessExecutor(local, warm)

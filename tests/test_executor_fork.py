@@ -120,3 +120,18 @@ def test_start_method_forks_only_a_single_threaded_process(monkeypatch):
     monkeypatch.setenv(START_ENV, "vfork")
     with pytest.raises(ConfigError, match=START_ENV):
         ProcessExecutor(2)
+
+
+def test_a_pool_replacing_a_broken_one_is_spawned(tmp_path, monkeypatch):
+    """Only the first pool forks by default: a replacement starts while the run's results
+    file is open (here: the pool after the death and the victim's pool of its own)."""
+    import synth_cli.pipeline.executor as executor
+
+    monkeypatch.delenv(START_ENV, raising=False)
+    monkeypatch.setattr(executor, "_threads", lambda: 1)  # as in `synth run` before its pool
+    names = ["a", "victim", "b", "c"]
+    ex = ProcessExecutor(2)
+    out = _collect(ex, [Job(n, jobs.die_once, (str(tmp_path / "m"), n)) for n in names])
+    assert {k: o.value for k, o in out.items()} == {n: n for n in names}
+    assert ex.methods[0] == "fork" and set(ex.methods[1:]) == {"spawn"}
+    assert not multiprocessing.active_children()

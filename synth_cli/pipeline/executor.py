@@ -60,10 +60,12 @@ def _threads() -> int:
         return 0
 
 
-def start_method(requested: str | None = None) -> str:
-    """How new workers start: `requested`, else $SYNTH_WORKER_START, else "fork" on Linux
-    while this process has one thread (a forked worker inherits the imports, the parsed
-    catalogs and a single BLAS thread, and no lock another thread holds), else "spawn"."""
+def start_method(requested: str | None = None, first: bool = True) -> str:
+    """How a new pool's workers start: `requested`, else $SYNTH_WORKER_START, else "fork"
+    for the first pool on Linux while this process has one thread (a forked worker inherits
+    the imports, the parsed catalogs and a single BLAS thread, and no lock another thread
+    holds), else "spawn" (a later pool replaces a broken one: by then a run has its results
+    file open and the old pool's threads may still run)."""
     requested = requested or os.environ.get(START_ENV) or None
     if requested is not None:
         if requested not in START_METHODS or \
@@ -71,7 +73,8 @@ def start_method(requested: str | None = None) -> str:
             raise ConfigError(f"{START_ENV}: {requested!r} is not a start method here "
                               f"(expected one of {', '.join(START_METHODS)})")
         return requested
-    return "fork" if sys.platform.startswith("linux") and _threads() == 1 else "spawn"
+    forkable = first and sys.platform.startswith("linux") and _threads() == 1
+    return "fork" if forkable else "spawn"
 
 
 def _worker_init(parent: int, warm=None, forked: bool = False) -> None:
@@ -155,9 +158,9 @@ class ProcessExecutor:
     whose jobs all finished is shut down without waiting for its workers to exit, `close`
     ends them.
 
-    Workers are forked (`start_method`) when this process has a single thread, else spawned
-    (a pool replacing a broken one usually is: the old pool's threads still run). Before the
-    first fork `warm` runs here too, so the forked workers inherit its imports and files."""
+    The first pool's workers are forked (`start_method`) when this process has a single
+    thread, else spawned, as are those of a pool replacing a broken one. Before the fork
+    `warm` runs here too, so the forked workers inherit its imports and files."""
 
     def __init__(self, workers: int, warm=None, method: str | None = None):
         if workers < 1:
@@ -175,7 +178,7 @@ class ProcessExecutor:
 
     def _pool(self, workers: int, launch: int) -> cf.ProcessPoolExecutor:
         """A pool of `workers`, `launch` of them started now (a forked pool starts all)."""
-        method = start_method(self.method)
+        method = start_method(self.method, first=not self.methods)
         forked = method == "fork"
         if forked and self.warm is not None and not self._warmed:
             self.warm[0](*self.warm[1])

@@ -1,9 +1,11 @@
 """A new worker's start-up, before its first job: the modules a structure's job imports and the
 task's catalogs (parsed once per process, `catalog/load.py`), while the main process still
 validates the task and opens the results file (`synth run` starts its workers first).
+Forked workers (`executor.start_method`) inherit it from the main process, which runs it once
+before the fork (about 0.15 s CPU); spawned ones run it themselves.
 
 Measured on the planar example (load 6): the imports about 1.0 s and the catalogs 0.33 s of a
-worker's first job that now overlap with the main process's own start-up.
+spawned worker's first job that overlap with the main process's own start-up.
 """
 
 from __future__ import annotations

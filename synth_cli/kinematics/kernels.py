@@ -21,6 +21,12 @@ is missing at -O1 (as `synth prepare`: 5-18 s of gcc per 6-joint chain, 5-13x fa
 faster than -O0 for the small chains); `off` never uses compiled code. Every mode but `off`
 uses what is in the cache, -O1 before -O0. All flag sets give the virtual machine's values
 bit for bit, so the mode and the cache's state change the time only.
+
+The NLPs with clearance rows or separating planes have their own row functions, one set per
+set of rows (`Loop2Problem._compiled_rows`); `ROWS_BUILD` says in which modes a missing one is
+compiled: in `compile` only (at -O0), as the few milliseconds they save per plane-NLP iteration
+do not repay their gcc within a run (docs/performance.md "Issue 12 and 15: the NLPs with
+rows"); every mode but `off` loads those in the cache.
 """
 
 from __future__ import annotations
@@ -94,17 +100,26 @@ def _children_cpu() -> float:
     return t.children_user + t.children_system
 
 
+BUILD = {"quick": CFLAGS_QUICK, "compile": CFLAGS}  # per mode: the flags of a missing entry
+# the same for the NLPs' clearance-row and separating-plane functions (see the module
+# docstring): 0.2-0.5 s of gcc per set at -O0 (-O1: 2-3x that, no faster)
+ROWS_BUILD = {"compile": CFLAGS_QUICK}
+
+
 def kernels(prefix: str, local: dict[str, ca.Function], how: str | None = None,
-            cache: CodeCache | None = None) -> dict[str, ca.Function]:
-    """`local` with its Jacobian and Hessian replaced by their compiled versions where the mode
-    allows (see the module docstring); same inputs and outputs."""
+            cache: CodeCache | None = None, names: tuple[str, ...] = COMPILED,
+            build: dict[str, tuple[str, ...]] = BUILD) -> dict[str, ca.Function]:
+    """`local` with its functions `names` (default: the Jacobian and the Hessian) replaced by
+    their compiled versions where the mode allows (see the module docstring); same inputs and
+    outputs. `build`: per mode the flags with which a missing entry is compiled (a mode not
+    in it only loads entries)."""
     how = how or mode()
     if how == "off" or _compiler() is None:
         return local
     cache = cache or CodeCache()
-    build_flags = {"compile": CFLAGS, "cached": None}.get(how, CFLAGS_QUICK)
+    build_flags = build.get(how)
     out = dict(local)
-    for name in COMPILED:
+    for name in names:
         f = local[name]
         serialized = f.serialize()  # once: megabytes for a 6-joint chain
         entries = {flags: _entry(prefix, f, flags, serialized) for flags in (CFLAGS, CFLAGS_QUICK)}

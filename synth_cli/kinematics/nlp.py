@@ -37,6 +37,7 @@ from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
 from . import separation as pl
 from .clearance import ACTIVATION_BAND_M, NLP_MARGIN_M, capsule_ends, clearance_rows, self_rows
+from . import kernels as codegen
 from .kernels import kernels
 from .nominal import NominalLinks, nominal_delta
 from .plane import ToolPlane, tool_plane
@@ -50,6 +51,10 @@ BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
 PLANES = frozenset({"self", "box"})
 MAX_ROW_SETS = 8  # NLPs with a subset of the clearance rows kept per problem (`nlp_rows`)
 LENGTH_KEYS = ("a", "b", "d")
+# the functions of the clearance rows and separating planes of the NLPs with rows compiled
+# where `kernels.ROWS_BUILD` and the cache say so (`_compiled_rows`); False: always CasADi's
+# virtual machine (the same values bit for bit)
+COMPILE_ROWS = True
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
 # IPOPT from a screened start: a smaller initial barrier parameter than IPOPT's 0.1 (the starts
 # solve the inverse kinematics at every keypoint). Measured on every 3rd 3T1R, every 40th 3T3R
@@ -418,24 +423,29 @@ class Loop2Problem:
         loc = self._clearance_local
         return 0 if loc is None else loc["g"].numel_out(0)
 
-    def _mapped_block(self, loc, args, row0: int, columns):
-        """(g (M nc), Jacobian values, rows, cols) of keypoint functions `loc` (a clearance or
-        plane set: "g", "jac", "hess") mapped over the keypoints with `args` (the first
-        shared, the others one column per keypoint), their rows starting at row0 of g;
-        columns(k): keypoint k's indices in x of the functions' inputs after the first."""
+    def _mapped_block(self, loc, args, row0: int, columns, shared=None):
+        """(g (M nc) from "g", Jacobian values, rows, cols, g (M nc) from "jac") of keypoint
+        functions `loc` (a clearance or plane set: "g", "jac", "hess") mapped over the
+        keypoints with `args` (the first shared, the others one column per keypoint), their
+        rows starting at row0 of g; columns(k): keypoint k's indices in x of the functions'
+        inputs after the first; `shared`: per argument whether it is the same for every
+        keypoint (default: the first only). The NLP's g takes the first (IPOPT evaluates g at
+        every line-search trial: without the Jacobian), its jac_g the last (one call for
+        both); the same values (the same SX expressions)."""
         m = self.m
-        shared = [True] + [False] * (len(args) - 1)
+        shared = shared or [True] + [False] * (len(args) - 1)
+        g_only = loc["g"].map(m, shared, [False])(*args)
         g_k, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
         jr, jc = _triplet(loc["jac"].sparsity_out(1))
         nc = loc["g"].numel_out(0)
         rows = np.concatenate([row0 + k * nc + jr for k in range(m)])
         cols = np.concatenate([columns(k)[jc] for k in range(m)])
-        return ca.vec(g_k), _nonzeros(jac_k), rows, cols
+        return ca.vec(g_only), _nonzeros(jac_k), rows, cols, ca.vec(g_k)
 
-    def _mapped_hessian(self, loc, args, lam, columns):
+    def _mapped_hessian(self, loc, args, lam, columns, shared=None):
         """(values, rows, cols) of the Hessian triangle of `_mapped_block`'s rows; lam (M nc)."""
         m = self.m
-        shared = [True] + [False] * len(args)
+        shared = (shared or [True] + [False] * (len(args) - 1)) + [False]
         hess_k = loc["hess"].map(m, shared, [False])(
             *args, ca.reshape(lam, loc["g"].numel_out(0), m))
         hr, hc = _triplet(loc["hess"].sparsity_out(0))
@@ -592,7 +602,7 @@ class Loop2Problem:
             x[nrc:self.nx], (self.m, self.nb)).T)).T.reshape(self.m, 2, -1, 3)
         units = [self.plane_units[j] for j in planes]
         return pl.plane_start(pts[:, 0], pts[:, 1], units, self.bodies.radii,
-                              self.environment.safety_distance_m + NLP_MARGIN_M).ravel()
+                              self.plane_safety).ravel()
 
     @cached_property
     def _capsule_points(self) -> ca.Function:
@@ -609,20 +619,60 @@ class Loop2Problem:
 
     def _plane_functions(self, planes: tuple[int, ...]) -> dict:
         """g (the planes' rows of a keypoint), Jacobian and Hessian triangle in [z, w] of one
-        keypoint (w: its plane variables)."""
+        keypoint (w: its plane variables), inputs (rc, block, w, r, [lam]) with r the
+        radii r' of the rows ("radii": its value, `separation.plane_radii`): an input, so
+        that the functions (and their compiled code) do not depend on the bodies' sizes, and
+        the pipeline's rounds 2 and 3 reuse round 1's."""
         if planes not in self._plane_fns:
             rc, blk, _, _ = self._clearance_sx
             w = ca.SX.sym("w", pl.VARIABLES * len(planes))
-            g = pl.plane_rows(self._clearance_ends, [self.plane_units[j] for j in planes],
-                              self.bodies.radii,
-                              self.environment.safety_distance_m + NLP_MARGIN_M, w)
+            units = [self.plane_units[j] for j in planes]
+            radii = pl.plane_radii(units, self.bodies.radii, self.plane_safety)
+            r = ca.SX.sym("r", radii.size)
+            g = pl.plane_rows(self._clearance_ends, units, self.bodies.radii,
+                              self.plane_safety, w, r)
             zw, lam = ca.vertcat(rc, blk, w), ca.SX.sym("lam", g.numel())
             self._plane_fns[planes] = {
-                "g": ca.Function("kp_plane_g", [rc, blk, w], [g]),
-                "jac": ca.Function("kp_plane_jac", [rc, blk, w], [g, ca.jacobian(g, zw)]),
-                "hess": ca.Function("kp_plane_hess", [rc, blk, w, lam],
-                                    [ca.triu(ca.hessian(ca.dot(lam, g), zw)[0])])}
+                "g": ca.Function("kp_plane_g", [rc, blk, w, r], [g]),
+                "jac": ca.Function("kp_plane_jac", [rc, blk, w, r], [g, ca.jacobian(g, zw)]),
+                "hess": ca.Function("kp_plane_hess", [rc, blk, w, r, lam],
+                                    [ca.triu(ca.hessian(ca.dot(lam, g), zw)[0])]),
+                "radii": ca.DM(radii)}
         return self._plane_fns[planes]
+
+    @property
+    def plane_safety(self) -> float:
+        """The distance the planes keep beyond the radii: safety distance plus NLP margin."""
+        return self.environment.safety_distance_m + NLP_MARGIN_M
+
+    @cached_property
+    def _rows_compiled(self) -> dict:
+        return {}
+
+    def _compiled_rows(self, cols: tuple[int, ...] | None, planes: tuple[int, ...] | None):
+        """The functions of the clearance rows `cols` (`_clearance_functions`; None when
+        `planes` is given) or of the separating planes `planes` (`_plane_functions`), with
+        the Jacobian and the Hessian compiled where `SYNTH_LOOP2_CODEGEN` and
+        `kernels.ROWS_BUILD` say so (kinematics/kernels.py: built in `compile` mode, loaded in
+        every mode but `off`; the keypoint functions' cache and flags, the same values bit
+        for bit); looked up once per set and problem. None when there are no such rows. g
+        stays in the virtual machine: the NLP's g must have derivatives (nlpsol builds its
+        gradient of the Lagrangian from it), a compiled function has none."""
+        if not COMPILE_ROWS:
+            return (self._plane_functions(planes) if planes is not None
+                    else self._clearance_functions(cols))
+        key = ("planes", planes) if planes is not None else ("rows", cols)
+        if key not in self._rows_compiled:
+            loc = (self._plane_functions(planes) if planes is not None
+                   else self._clearance_functions(cols))
+            names = ("jac", "hess") if self.exact_hessian else ("jac",)
+            if loc is not None:
+                loc = kernels(self.chain_key, {k: loc[k] for k in ("g", *names)}, names=names,
+                              build=codegen.ROWS_BUILD)
+                if planes is not None:
+                    loc["radii"] = self._plane_functions(planes)["radii"]
+            self._rows_compiled[key] = loc
+        return self._rows_compiled[key]
 
     def _plane_columns(self, k: int, nw: int) -> np.ndarray:
         """Indices in the NLP's x of keypoint k's [z, w] (w: nw plane variables)."""
@@ -665,15 +715,18 @@ class Loop2Problem:
             return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T, lin @ x)
         g = constraints(loc["g"].map(m, shared, [False])(*args))
         n_base = g.numel()
-        loc_c = self._clearance_functions(which) if self.n_clearance else None
+        loc_c = self._compiled_rows(which, None) if self.n_clearance else None
         clear = None if loc_c is None else self._mapped_block(loc_c, (rc, blocks), n_base,
                                                               self._columns)
         if clear is not None:
             g = ca.vertcat(g, clear[0])
-        loc_p = self._plane_functions(planes) if nw else None
+        loc_p = self._compiled_rows(None, planes) if nw else None
         plane_cols = partial(self._plane_columns, nw=nw)
-        plane = None if not nw else self._mapped_block(loc_p, (rc, blocks, w), g.numel(),
-                                                       plane_cols)
+        plane_args, plane_shared = None, [True, False, False, True]
+        if nw:
+            plane_args = (rc, blocks, w, loc_p["radii"])
+        plane = None if not nw else self._mapped_block(loc_p, plane_args, g.numel(),
+                                                       plane_cols, plane_shared)
         if plane is not None:
             g = ca.vertcat(g, plane[0])
         head = self._head
@@ -699,7 +752,7 @@ class Loop2Problem:
             if block is not None:
                 values = ca.vertcat(values, block[1])
                 rows, cols = rows + [block[2]], cols + [block[3]]
-                g_all = ca.vertcat(g_all, block[0])
+                g_all = ca.vertcat(g_all, block[4])
         jac = _scatter(values, np.concatenate(rows), np.concatenate(cols),
                        g.numel(), nx_all)
         jac_g = ca.Function("nlp_jac_g", [x_all, p], [g_all, jac], ["x", "p"],
@@ -729,8 +782,9 @@ class Loop2Problem:
                     loc_c, (rc, blocks), lam_g[n_base:n_base + n_clear], self._columns)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
             if plane is not None:
-                hv, hcr, hcc = self._mapped_hessian(loc_p, (rc, blocks, w),
-                                                    lam_g[n_base + n_clear:], plane_cols)
+                hv, hcr, hcc = self._mapped_hessian(loc_p, plane_args,
+                                                    lam_g[n_base + n_clear:], plane_cols,
+                                                    plane_shared)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
             hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), nx_all,
                             nx_all)

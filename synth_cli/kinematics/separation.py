@@ -54,14 +54,30 @@ def _radii(unit, radii, safety: float) -> tuple[float, float]:
     return radii[unit[1]] + gap / 2, radii[unit[2]] + gap / 2
 
 
-def plane_rows(ends, units, radii, safety: float, w) -> ca.SX:
+def plane_radii(units, radii, safety: float) -> np.ndarray:
+    """The radii r' the rows of `units` subtract (`plane_rows`' r): per pair of bodies r_i'
+    and r_k', per body and box r_i' (the box's is 0, a constant of the rows)."""
+    out: list[float] = []
+    for unit in units:
+        r1, r2 = _radii(unit, radii, safety)
+        out += [r1] if unit[0] == "box" else [r1, r2]
+    return np.array(out, dtype=float)
+
+
+def plane_rows(ends, units, radii, safety: float, w, r=None) -> ca.SX:
     """The rows (>= 0) of the units of one keypoint: ("self", i, k) a pair of bodies,
     ("box", i, obstacle) a body and a box obstacle; ends: per body (a, b) (SX 3 each), w: SX
-    (VARIABLES len(units)) = [n, c] per unit."""
-    rows = []
+    (VARIABLES len(units)) = [n, c] per unit. r: None, or an SX vector laid out as
+    `plane_radii` that takes the place of the numbers from radii and safety (the same
+    operations: with r = plane_radii(...) the same values bit for bit), so that the rows'
+    functions do not depend on the bodies' sizes nor the safety distance."""
+    rows, at = [], 0
     for j, unit in enumerate(units):
         n, c = w[VARIABLES * j:VARIABLES * j + 3], w[VARIABLES * j + 3]
         r1, r2 = _radii(unit, radii, safety)
+        if r is not None:
+            r1, r2 = r[at], (r2 if unit[0] == "box" else r[at + 1])
+            at += 1 if unit[0] == "box" else 2
         a1, b1 = ends[unit[1]]
         rows += [ca.dot(n, a1) - c - r1, ca.dot(n, b1) - c - r1]
         other = ends[unit[2]] if unit[0] == "self" else [ca.DM(p) for p in

@@ -50,7 +50,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from loop2 import structures_for, without_bodies  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-SOLVERS = ("nlp", "nlp_free", "_subsets", "_specs", "warm_solver", "warm_solver_free")
+SOLVERS = ("nlp", "nlp_free", "_subsets", "_specs", "_solver_g", "warm_solver",
+           "warm_solver_free")
 BASE = {"name": "base"}
 CAP = "Maximum_Iterations_Exceeded"
 

@@ -220,7 +220,7 @@ print(sum(issubclass(w.category, CacheWarning) for w in caught), same)
 
 def test_loop2_entries_damaged_are_rebuilt_and_give_the_virtual_machine_values(tmp_path):
     """Loop 2's entries as a default (`quick`) run writes them for a small chain (keypoint
-    Jacobian and Hessian at -O0), built here without being loaded, then 64 bytes flipped in
+    g, Jacobian and Hessian at -O0), built here without being loaded, then 64 bytes flipped in
     each: a fresh process rebuilds each one with a warning and computes exactly the virtual
     machine's values; the next process loads them without a warning."""
     from synth_cli.kinematics import examples, kernels
@@ -241,7 +241,7 @@ def test_loop2_entries_damaged_are_rebuilt_and_give_the_virtual_machine_values(t
     root = str(Path(__file__).resolve().parent.parent)
     env = dict(os.environ, SYNTH_CACHE_DIR=str(tmp_path),
                PYTHONPATH=os.pathsep.join(filter(None, [root, os.environ.get("PYTHONPATH")])))
-    for warned in ("2 True", "0 True"):
+    for warned in (f"{len(built)} True", "0 True"):
         proc = subprocess.run([sys.executable, "-c", _LOOP2_CHILD, str(task_file)], env=env,
                               capture_output=True, text=True, timeout=300)
         assert proc.returncode == 0, proc.stderr

@@ -15,7 +15,7 @@ import pytest
 
 from synth_cli.kinematics import examples, kernels, synthesize
 from synth_cli.kinematics.nlp import Loop2Problem
-from synth_cli.kinematics.problems import clear
+from synth_cli.kinematics.problems import cached_problem, clear
 from synth_cli.symbolic.codecache import CodeCache
 from synth_cli.task import build_trajectory, load_task
 
@@ -100,7 +100,7 @@ def test_quick_mode_compiles_at_O0_bit_for_bit_and_prefers_O1(tmp_path):
     assert all(out[k] is local[k] for k in local) and not list(tmp_path.glob("*.so"))
     quick = kernels.kernels("scara", local, "quick", cache)
     assert sorted(p.name.split("_")[2] for p in tmp_path.glob("scara_*.so")) == \
-        ["hess", "jac"]
+        ["g", "hess", "jac"]
     assert all("_quick_" in p.name for p in tmp_path.glob("scara_*.so"))
     _assert_bit_equal(problem, quick, 5)
     # `cached` now loads the -O0 entries; after an -O1 build every mode loads -O1
@@ -110,7 +110,7 @@ def test_quick_mode_compiles_at_O0_bit_for_bit_and_prefers_O1(tmp_path):
     real_get = cache.get
     cache.get = lambda entry, key, build: picked.append(entry) or real_get(entry, key, build)
     kernels.kernels("scara", local, "quick", cache)
-    assert picked == ["scara_kp_jac_quick", "scara_kp_hess_quick"]
+    assert picked == ["scara_kp_g_quick", "scara_kp_jac_quick", "scara_kp_hess_quick"]
     for name in kernels.COMPILED:  # an -O1 entry as `synth prepare` writes it (a copy of
         # the -O0 object: only which entry is picked matters here)
         quick_so = real_get(*kernels._entry("scara", local[name], kernels.CFLAGS_QUICK), None)
@@ -118,7 +118,7 @@ def test_quick_mode_compiles_at_O0_bit_for_bit_and_prefers_O1(tmp_path):
                  lambda path, src=quick_so: shutil.copyfile(src, path))
     picked.clear()
     kernels.kernels("scara", local, "cached", cache)
-    assert picked == ["scara_kp_jac", "scara_kp_hess"]
+    assert picked == ["scara_kp_g", "scara_kp_jac", "scara_kp_hess"]
 
 
 @needs_cc
@@ -132,6 +132,12 @@ def test_solve_with_compiled_kernels_equals_the_virtual_machine(tmp_path, monkey
         clear()
         out[how] = synthesize(examples.planar_rrr(), task, np.random.default_rng(3),
                               trajectory=traj)
+    # the compiled g stands in the solvers' g; nlpsol never evaluates its (finite-difference)
+    # derivatives: jac_g and hess_lag are given
+    problem = cached_problem(examples.planar_rrr(), task, traj)[0]
+    assert problem._kernels["g"].class_name() == "External" and problem._solver_g
+    stats = problem.nlp_free[0].stats()
+    assert stats["n_call_nlp_g"] > 0 and stats["n_call_nlp_grad"] == 0
     clear()
     assert list((tmp_path / "codegen").glob("*kp_hess*.so"))
     off, on = out["off"], out["compile"]
@@ -163,7 +169,7 @@ def test_prepare_command_compiles_once(tmp_path, monkeypatch):
     assert "S3RRR1: compiled" in first.output
     again = CliRunner().invoke(cli, args)
     assert again.exit_code == 0 and "S3RRR1: cached" in again.output
-    assert len(list((tmp_path / "codegen").glob("S3RRR1_kp_*.so"))) == 2
+    assert len(list((tmp_path / "codegen").glob("S3RRR1_kp_*.so"))) == 3
 
 
 @needs_cc
@@ -182,7 +188,6 @@ def test_structure_without_screened_start_builds_no_nlp(tmp_path, monkeypatch):
     """The NLP (and in `quick` mode its compile) is built when the first start needs it: a
     structure for which no sampled design passes the screening (the planar RRR with links of
     at most 1 cm) builds neither; with reachable links the same call builds and compiles."""
-    from synth_cli.kinematics.problems import cached_problem
 
     monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path))
     monkeypatch.setenv("SYNTH_LOOP2_CODEGEN", "quick")

@@ -1,5 +1,5 @@
-"""Loop 2's big per-keypoint functions (the constraint Jacobian and the Lagrangian's Hessian of
-one keypoint), compiled once per chain and reused by every run and task.
+"""Loop 2's big per-keypoint functions (the constraints g, their Jacobian and the Lagrangian's
+Hessian of one keypoint), compiled once per chain and reused by every run and task.
 
 The keypoint functions depend on the chain only (`Loop2Problem.task_inputs` carries the task;
 quantities that are zero stay structural zeros, so tasks with other zeros - gravity not along
@@ -48,7 +48,11 @@ log = logging.getLogger(__name__)
 MODES = ("quick", "cached", "compile", "off")
 CFLAGS = ("-O1", "-ffp-contract=off", "-fPIC", "-shared")
 CFLAGS_QUICK = ("-O0", "-ffp-contract=off", "-fPIC", "-shared")
-COMPILED = ("jac", "hess")
+COMPILED = ("g", "jac", "hess")
+# compiled functions that stand in an NLP's g (`Loop2Problem._nlpsol`): nlpsol builds the
+# gradient of the Lagrangian from g (and never evaluates it: jac_g and hess_lag are given);
+# a compiled function has no derivatives, so these get finite differences to be buildable
+STAND_IN = ("g",)
 
 
 def mode() -> str:
@@ -135,7 +139,8 @@ def kernels(prefix: str, local: dict[str, ca.Function], how: str | None = None,
             log.warning("%s: cannot build compiled %s (%s); using CasADi's virtual machine",
                         prefix, f.name(), str(exc).splitlines()[0][:300] if str(exc) else exc)
             continue
-        out[name] = ca.external(f.name(), str(so))
+        out[name] = ca.external(f.name(), str(so),
+                                {"enable_fd": True} if name in STAND_IN else {})
         log.debug("%s: compiled %s (%s) in %.2f s", prefix, name, flags[0],
                   time.perf_counter() - t0)
     return out

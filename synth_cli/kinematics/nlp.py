@@ -55,6 +55,9 @@ LENGTH_KEYS = ("a", "b", "d")
 # where `kernels.ROWS_BUILD` and the cache say so (`_compiled_rows`); False: always CasADi's
 # virtual machine (the same values bit for bit)
 COMPILE_ROWS = True
+# the solvers evaluate the compiled keypoint g where there is one (`_nlpsol`); False: the
+# virtual machine's (the same values bit for bit)
+COMPILED_G = True
 SIZE_SMOOTHING_M = 0.01  # |l| ~ sqrt(l^2 + eps^2) in the size term (a sharper kink stalls IPOPT)
 # IPOPT from a screened start: a smaller initial barrier parameter than IPOPT's 0.1 (the starts
 # solve the inverse kinematics at every keypoint). Measured on every 3rd 3T1R, every 40th 3T3R
@@ -546,6 +549,8 @@ class Loop2Problem:
         if spec not in donor._specs:
             return
         self._specs[spec] = donor._specs[spec]
+        if spec in donor._solver_g:
+            self._solver_g[spec] = donor._solver_g[spec]
         for name in names:
             if name in donor.__dict__:
                 self.__dict__[name] = donor.__dict__[name]
@@ -569,9 +574,8 @@ class Loop2Problem:
             rows = tuple(c for c in key[0] if unit[c] < 0)
             solver, _, lbg, ubg = self._build(rows, planes, terms=False)
             if warm:
-                spec, opts = self._specs[(rows, planes) if planes else rows]
-                solver = ca.nlpsol(f"loop2_{self.structure.name}_rows_warm", "ipopt", spec,
-                                   dict(opts, **WARM_IPOPT[self.dof]))
+                solver = self._nlpsol(f"loop2_{self.structure.name}_rows_warm",
+                                      (rows, planes) if planes else rows, WARM_IPOPT[self.dof])
             self._subsets[key] = (solver, lbg, ubg, planes)
         return self._subsets[key]
 
@@ -713,13 +717,17 @@ class Loop2Problem:
 
         def constraints(gk):  # mapped local g (neq + 2, M) -> the NLP's g
             return ca.vertcat(ca.vec(gk[:neq, :]), gk[neq, :].T, gk[neq + 1, :].T, lin @ x)
-        g = constraints(loc["g"].map(m, shared, [False])(*args))
+        g = constraints(self._local["g"].map(m, shared, [False])(*args))
+        # the solvers' g: the same with the compiled keypoint g where there is one (the same
+        # values); `_specs` keeps the virtual machine's (CasADi's own derivatives of it)
+        g_kp = g if loc["g"] is self._local["g"] or not COMPILED_G else constraints(
+            loc["g"].map(m, shared, [False])(*args))
         n_base = g.numel()
         loc_c = self._compiled_rows(which, None) if self.n_clearance else None
         clear = None if loc_c is None else self._mapped_block(loc_c, (rc, blocks), n_base,
                                                               self._columns)
         if clear is not None:
-            g = ca.vertcat(g, clear[0])
+            g, g_kp = ca.vertcat(g, clear[0]), ca.vertcat(g_kp, clear[0])
         loc_p = self._compiled_rows(None, planes) if nw else None
         plane_cols = partial(self._plane_columns, nw=nw)
         plane_args, plane_shared = None, [True, False, False, True]
@@ -728,7 +736,7 @@ class Loop2Problem:
         plane = None if not nw else self._mapped_block(loc_p, plane_args, g.numel(),
                                                        plane_cols, plane_shared)
         if plane is not None:
-            g = ca.vertcat(g, plane[0])
+            g, g_kp = ca.vertcat(g, plane[0]), ca.vertcat(g_kp, plane[0])
         head = self._head
         f_map = loc["f"].map(m, shared, [True, False])
         fk, grad_k = f_map(*args)
@@ -805,8 +813,11 @@ class Loop2Problem:
         assert lbg.size == g.numel() == m * (neq + 2 + nc) + n_lin
         spec = {"x": x_all, "p": p, "f": f, "g": g}
         name = f"loop2_{self.structure.name}" + ("" if which is None else "_rows")
-        solver = ca.nlpsol(name, "ipopt", spec, opts)
-        self._specs[(which, planes) if planes else which] = (spec, opts)
+        key = (which, planes) if planes else which
+        self._specs[key] = (spec, opts)
+        if g_kp is not g:
+            self._solver_g[key] = g_kp
+        solver = self._nlpsol(name, key)
         if not terms:
             return solver, None, lbg, ubg
         link_sym = ca.MX.sym("links", 2 * n)
@@ -821,6 +832,22 @@ class Loop2Problem:
     def _specs(self) -> dict:
         return {}
 
+    @cached_property
+    def _solver_g(self) -> dict:
+        """Per key of `_specs` whose g has a compiled version: that g (`_nlpsol`)."""
+        return {}
+
+    def _nlpsol(self, name: str, key, extra: dict | None = None) -> ca.Function:
+        """IPOPT on the NLP `_specs[key]` with its options and `extra`; its g is the one with
+        the compiled keypoint g where there is one (`_solver_g`: IPOPT evaluates g at every
+        line-search trial). nlpsol builds, but never evaluates, the gradient of the
+        Lagrangian from that g (jac_g and hess_lag are given; hence the compiled g's finite
+        differences, kinematics/kernels.py `STAND_IN`)."""
+        spec, opts = self._specs[key]
+        g = self._solver_g.get(key)
+        return ca.nlpsol(name, "ipopt", spec if g is None else dict(spec, g=g),
+                         dict(opts, **(extra or {})))
+
     @property
     def _spec(self):
         """(spec, opts) of `nlp`."""
@@ -829,10 +856,9 @@ class Loop2Problem:
 
     def _warm(self, cols) -> ca.Function:
         (self.nlp if cols is None else self.nlp_free)  # noqa: B018
-        spec, opts = self._specs[cols if self.n_clearance else None]
         suffix = "_warm" if cols is None or not self.n_clearance else "_free_warm"
-        return ca.nlpsol(f"loop2_{self.structure.name}{suffix}", "ipopt", spec,
-                         dict(opts, **WARM_IPOPT[self.dof]))
+        return self._nlpsol(f"loop2_{self.structure.name}{suffix}",
+                            cols if self.n_clearance else None, WARM_IPOPT[self.dof])
 
     @cached_property
     def warm_solver(self) -> ca.Function:

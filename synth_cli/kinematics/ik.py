@@ -128,29 +128,36 @@ def task_jacobian(problem, jac: np.ndarray) -> np.ndarray:
 
 
 def newton(problem, kin: BatchKinematics, q0, rho, p_des, rot_des, iterations: int,
-           tol: float = 1e-14):
-    """Damped Newton steps for all configurations at once -> (q, max |scaled error|)."""
+           tol: float = 1e-14, jacobian: bool = False):
+    """Damped Newton steps for all configurations at once -> (q, max |scaled error|), and
+    with `jacobian` the pose Jacobian at q (`BatchKinematics.pose_jacobian`'s third, for
+    `rates`). When the steps stop at the root the last step's evaluation at q is the answer
+    (the same call on the same q): it is not made again."""
     q = np.array(q0, dtype=float)
     eye = np.eye(problem.n)
+    done, jac = False, None
     for _ in range(iterations):
         with np.errstate(all="ignore"):  # diverging samples become NaN and are rejected
-            q, err, done = _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol)
+            q, err, done, jac = _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol)
         if done:
             break
-    with np.errstate(all="ignore"):
-        p, rot, _ = kin.pose_jacobian(q, rho)
-        err = np.abs(task_error(problem, p, rot, p_des, rot_des)).max(axis=1)
-    return q, np.where(np.isfinite(err), err, np.inf)
+    if not done:
+        with np.errstate(all="ignore"):
+            p, rot, jac = kin.pose_jacobian(q, rho)
+            err = np.abs(task_error(problem, p, rot, p_des, rot_des)).max(axis=1)
+    err = np.where(np.isfinite(err), err, np.inf)
+    return (q, err, jac) if jacobian else (q, err)
 
 
 def _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol):
-    """One Levenberg-Marquardt step (damping -> 0 at the root: quadratic convergence)."""
+    """One Levenberg-Marquardt step (damping -> 0 at the root: quadratic convergence);
+    -> (q, max |scaled error| at the q given, done: no step taken, the pose Jacobian there)."""
     p, rot, jac = kin.pose_jacobian(q, rho)
     e = task_error(problem, p, rot, p_des, rot_des)
     err = np.abs(e).max(axis=1)
     active = err > tol
     if not active.any():
-        return q, err, True
+        return q, err, True, jac
     js = task_jacobian(problem, jac)
     e = np.where(np.isfinite(e), e, 0.0)
     damping = 1e-2 * np.einsum("ki,ki->k", e, e) + 1e-12
@@ -161,12 +168,14 @@ def _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol):
     dq *= np.minimum(1.0, MAX_STEP / np.maximum(big, 1e-300))
     q = q.copy()
     q[active] += dq[active]
-    return q, err, False
+    return q, err, False, None
 
 
-def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate):
-    """qd = J^-1 xd, qdd = J^-1 (xdd - Jd qd) in the task rows; also the scaled Jacobians."""
-    _, _, jac = kin.pose_jacobian(q, rho)
+def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate, jac=None):
+    """qd = J^-1 xd, qdd = J^-1 (xdd - Jd qd) in the task rows; also the scaled Jacobians.
+    `jac`: the pose Jacobian at (q, rho) when the caller has it (`newton(jacobian=True)`)."""
+    if jac is None:
+        _, _, jac = kin.pose_jacobian(q, rho)
     js = task_jacobian(problem, jac)
     scale = problem.row_scale
     qd = solve(js, twist[:, problem.rows] * scale)
@@ -199,15 +208,16 @@ def _trajectory_ik(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
     nearest = np.abs(traj.t_s[:, None] - kp.t_s[None, :]).argmin(axis=1)
     dt = (traj.t_s - kp.t_s[nearest])[:, None]
     q0 = kq[nearest] + kqd[nearest] * dt + 0.5 * kqdd[nearest] * dt**2
-    q, err = newton(problem, kin, q0, rho, traj.position_m, traj.rotation, 12)
+    q, err, jac = newton(problem, kin, q0, rho, traj.position_m, traj.rotation, 12,
+                         jacobian=True)
     for i in np.nonzero(err > 1e-12)[0]:
         if i == 0:
             continue
         qi, ei = newton(problem, kin, q[i - 1:i], rho, traj.position_m[i:i + 1],
                         traj.rotation[i:i + 1], 30)
         if ei[0] < err[i]:
-            q[i], err[i] = qi[0], ei[0]
-    qd, qdd, js = rates(problem, kin, q, rho, traj.twist, traj.twist_rate)
+            q[i], err[i], jac = qi[0], ei[0], None  # q moved: rates evaluates it again
+    qd, qdd, js = rates(problem, kin, q, rho, traj.twist, traj.twist_rate, jac)
     return q, qd, qdd, js
 
 

@@ -561,7 +561,8 @@ class Loop2Problem:
 
     def nlp_rows(self, cols: tuple[int, ...], warm: bool = False):
         """(solver, lbg, ubg, planes) of the NLP with only the clearance rows `cols` of every
-        keypoint (indices into a keypoint's rows; built once per set and kept). The rows
+        keypoint (indices into a keypoint's rows; built once per set and kept; the cold and
+        the warm solver of a set share one NLP graph, as `nlp` and `warm_solver` do). The rows
         of a pair of a kind in PLANES are its separating plane (kinematics/separation.py):
         `planes` lists those pairs (indices into `plane_units`), and the solver's x is x
         (nx) followed by their variables (`plane_x0`)."""
@@ -572,10 +573,15 @@ class Loop2Problem:
             unit = self.plane_unit_of_row
             planes = tuple(sorted({int(unit[c]) for c in key[0] if unit[c] >= 0}))
             rows = tuple(c for c in key[0] if unit[c] < 0)
-            solver, _, lbg, ubg = self._build(rows, planes, terms=False)
-            if warm:
-                solver = self._nlpsol(f"loop2_{self.structure.name}_rows_warm",
-                                      (rows, planes) if planes else rows, WARM_IPOPT[self.dof])
+            spec_key = (rows, planes) if planes else rows
+            other = self._subsets.get((key[0], not warm))
+            if other is not None and spec_key in self._specs:  # built for the other solver
+                lbg, ubg = other[1], other[2]
+            else:
+                lbg, ubg = self._build(rows, planes, terms=False, solver=False)[2:]
+            solver = self._nlpsol(f"loop2_{self.structure.name}_rows" + ("_warm" if warm
+                                                                         else ""),
+                                  spec_key, WARM_IPOPT[self.dof] if warm else None)
             self._subsets[key] = (solver, lbg, ubg, planes)
         return self._subsets[key]
 
@@ -694,11 +700,12 @@ class Loop2Problem:
                                                ca.triu(ca.hessian(f0, rho_sx)[0])])
 
     def _build(self, which: tuple[int, ...] | None, planes: tuple[int, ...] = (),
-               terms: bool = True):
+               terms: bool = True, solver: bool = True):
         """The NLP with the clearance rows `which` of every keypoint (None: all, (): none)
         and the separating planes of the self-collision rows `planes` (`nlp_rows`); its x is
         x (nx) followed by the planes' variables, keypoint-major. `terms`: also the
-        objective-terms function (None without: `nlp_rows` does not return it)."""
+        objective-terms function (None without: `nlp_rows` does not return it). `solver`:
+        also the (cold) solver (None without: the spec in `_specs` only)."""
         n, m, nr = self.n, self.m, self.chain.n_rho
         nrc, loc = nr + n, self._kernels
         neq = loc["g"].numel_out(0) - 2
@@ -817,7 +824,7 @@ class Loop2Problem:
         self._specs[key] = (spec, opts)
         if g_kp is not g:
             self._solver_g[key] = g_kp
-        solver = self._nlpsol(name, key)
+        solver = self._nlpsol(name, key) if solver else None
         if not terms:
             return solver, None, lbg, ubg
         link_sym = ca.MX.sym("links", 2 * n)

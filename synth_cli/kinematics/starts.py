@@ -85,10 +85,11 @@ def _batch(problem: Loop2Problem, kin: BatchKinematics, rho: np.ndarray, q: np.n
         if k:
             dt = kp.t_s[k] - kp.t_s[k - 1]
             q = q + qd * dt + 0.5 * qdd * dt**2
-        q, err = newton(problem, kin, q, rho[keep], pd, rd, 40 if k == 0 else 8, tol=1e-12)
+        q, err, jac = newton(problem, kin, q, rho[keep], pd, rd, 40 if k == 0 else 8,
+                             tol=1e-12, jacobian=True)
         with np.errstate(all="ignore"):
             qd, qdd, js = rates(problem, kin, q, rho[keep], np.tile(kp.twist[k], (size, 1)),
-                                np.tile(kp.twist_rate[k], (size, 1)))
+                                np.tile(kp.twist_rate[k], (size, 1)), jac)
             det = np.linalg.det(js)
             mu = np.abs(det) / np.maximum((js**2).sum(axis=(1, 2)) / n, 1e-300) ** (n / 2)
         bad = ~np.isfinite(qd).all(axis=1) | ~np.isfinite(qdd).all(axis=1)

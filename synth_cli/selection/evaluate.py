@@ -52,11 +52,13 @@ class Evaluation:
     def feasible(self) -> np.ndarray:
         return np.all(self.G <= 0, axis=1)
 
+    def objective(self, objective: Objective) -> np.ndarray:
+        """The values of one objective, one per design."""
+        return {Objective.MASS: self.mass_kg, Objective.ENERGY: self.energy_j,
+                Objective.DEFLECTION: self.deflection_m}[objective]
+
     def objectives(self, objectives) -> np.ndarray:
-        by = {Objective.MASS: self.mass_kg, Objective.ENERGY: self.energy_j,
-              Objective.DEFLECTION: self.deflection_m}
-        cols = [by[o] for o in objectives]
-        return np.stack(cols, axis=1)
+        return np.stack([self.objective(o) for o in objectives], axis=1)
 
 
 def constraint_names(space: DesignSpace, stress: bool) -> tuple[str, ...]:

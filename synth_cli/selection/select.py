@@ -64,9 +64,8 @@ class DesignProblem:
 
     def objective_and_violation(self, X):
         e = self.evaluate(X)
-        first = {Objective.MASS: e.mass_kg, Objective.ENERGY: e.energy_j,
-                 Objective.DEFLECTION: e.deflection_m}[self.settings.objectives[0]]
-        return first, e.cv   # e.objectives(...)[:, 0]: the same values
+        # e.objectives(...)[:, 0] without stacking: the same values
+        return e.objective(self.settings.objectives[0]), e.cv
 
     def describe(self, X, evaluation: Evaluation | None = None) -> list[Design]:
         X = np.atleast_2d(np.asarray(X, dtype=np.int64))

@@ -100,3 +100,6 @@ def test_a_jobs_task_is_parsed_once_per_text(tmp_path):
     for _ in range(2):                                  # errors are raised every time
         with pytest.raises(ConfigError):
             job_task(bad, str(TASK))
+    bomb = text + "extra: [&a x, " + ", ".join(["*a"] * 65) + "]\n"
+    with pytest.raises(ConfigError, match="refused: more than 64 YAML aliases"):
+        job_task(bomb, str(TASK))                       # the bounds of `load_task`'s loader

@@ -19,16 +19,17 @@ log = logging.getLogger(__name__)
 @functools.lru_cache(maxsize=4)
 def job_task(task_text: str, task_path: str):
     """The task of a job, parsed once per process (PyYAML and validation took about 9 ms per
-    structure); parse errors are raised, never kept. The Task is frozen and its trajectory
-    file (a CSV) is read by `build_trajectory` in every job, as before."""
+    structure) by the loader `task.load_task` uses (`yamlsafe.parse_yaml`); parse errors are
+    raised, never kept. The Task is frozen and its trajectory file (a CSV) is read by
+    `build_trajectory` in every job, as before."""
     from pathlib import Path
 
-    import yaml
-
+    from ..errors import ConfigError
     from ..task import parse_task
+    from ..yamlsafe import parse_yaml
 
-    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # the same objects, libyaml's speed
-    return parse_task(yaml.load(task_text, Loader=loader), Path(task_path))  # noqa: S506
+    path = Path(task_path)  # the loader and bounds of `load_task` (libyaml where PyYAML has it)
+    return parse_task(parse_yaml(task_text, path, ConfigError), path)
 
 
 def warm_up(task_text: str, task_path: str) -> None:

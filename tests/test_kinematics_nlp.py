@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from synth_cli.kinematics import NominalLinks, examples
-from synth_cli.kinematics.nlp import Loop2Problem, determinant
+from synth_cli.kinematics.nlp import Loop2Problem
+from synth_cli.kinematics.sparse import determinant
 from synth_cli.task import build_trajectory, load_task
 from tests.nlp_reference import assert_same_derivatives, reference_solver
 

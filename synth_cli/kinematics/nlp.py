@@ -18,7 +18,6 @@ shift in its joint offsets, so its q lies inside the task's [lo, hi].
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 from functools import cached_property, partial
@@ -41,6 +40,7 @@ from . import kernels as codegen
 from .kernels import kernels
 from .nominal import NominalLinks, nominal_delta
 from .plane import ToolPlane, tool_plane
+from .sparse import determinant, mapped_block, mapped_hessian, nonzeros, scatter, triplet
 from .toolframe import UP, heading_axis, tool_placement
 
 CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction of the limit
@@ -426,35 +426,6 @@ class Loop2Problem:
         loc = self._clearance_local
         return 0 if loc is None else loc["g"].numel_out(0)
 
-    def _mapped_block(self, loc, args, row0: int, columns, shared=None):
-        """(g (M nc) from "g", Jacobian values, rows, cols, g (M nc) from "jac") of keypoint
-        functions `loc` (a clearance or plane set: "g", "jac", "hess") mapped over the
-        keypoints with `args` (the first shared, the others one column per keypoint), their
-        rows starting at row0 of g; columns(k): keypoint k's indices in x of the functions'
-        inputs after the first; `shared`: per argument whether it is the same for every
-        keypoint (default: the first only). The NLP's g takes the first (IPOPT evaluates g at
-        every line-search trial: without the Jacobian), its jac_g the last (one call for
-        both); the same values (the same SX expressions)."""
-        m = self.m
-        shared = shared or [True] + [False] * (len(args) - 1)
-        g_only = loc["g"].map(m, shared, [False])(*args)
-        g_k, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
-        jr, jc = _triplet(loc["jac"].sparsity_out(1))
-        nc = loc["g"].numel_out(0)
-        rows = np.concatenate([row0 + k * nc + jr for k in range(m)])
-        cols = np.concatenate([columns(k)[jc] for k in range(m)])
-        return ca.vec(g_only), _nonzeros(jac_k), rows, cols, ca.vec(g_k)
-
-    def _mapped_hessian(self, loc, args, lam, columns, shared=None):
-        """(values, rows, cols) of the Hessian triangle of `_mapped_block`'s rows; lam (M nc)."""
-        m = self.m
-        shared = (shared or [True] + [False] * (len(args) - 1)) + [False]
-        hess_k = loc["hess"].map(m, shared, [False])(
-            *args, ca.reshape(lam, loc["g"].numel_out(0), m))
-        hr, hc = _triplet(loc["hess"].sparsity_out(0))
-        return (_nonzeros(hess_k), np.concatenate([columns(k)[hr] for k in range(m)]),
-                np.concatenate([columns(k)[hc] for k in range(m)]))
-
     def _size(self, rho):
         if not self.length_params:
             return type(rho)(0)
@@ -731,8 +702,8 @@ class Loop2Problem:
             loc["g"].map(m, shared, [False])(*args))
         n_base = g.numel()
         loc_c = self._compiled_rows(which, None) if self.n_clearance else None
-        clear = None if loc_c is None else self._mapped_block(loc_c, (rc, blocks), n_base,
-                                                              self._columns)
+        clear = None if loc_c is None else mapped_block(loc_c, (rc, blocks), m, n_base,
+                                                         self._columns)
         if clear is not None:
             g, g_kp = ca.vertcat(g, clear[0]), ca.vertcat(g_kp, clear[0])
         loc_p = self._compiled_rows(None, planes) if nw else None
@@ -740,8 +711,8 @@ class Loop2Problem:
         plane_args, plane_shared = None, [True, False, False, True]
         if nw:
             plane_args = (rc, blocks, w, loc_p["radii"])
-        plane = None if not nw else self._mapped_block(loc_p, plane_args, g.numel(),
-                                                       plane_cols, plane_shared)
+        plane = None if not nw else mapped_block(loc_p, plane_args, m, g.numel(), plane_cols,
+                                                  plane_shared)
         if plane is not None:
             g, g_kp = ca.vertcat(g, plane[0]), ca.vertcat(g_kp, plane[0])
         head = self._head
@@ -757,19 +728,18 @@ class Loop2Problem:
         # Jacobian: every nonzero of the mapped local Jacobians has one place; g comes from
         # the same mapped call (nlp_jac_g returns both)
         g_k, jac_k = loc["jac"].map(m, shared, [False, False])(*args)
-        jr, jc = _triplet(loc["jac"].sparsity_out(1))
-        lr, lc = _triplet(lin.sparsity())
+        jr, jc = triplet(loc["jac"].sparsity_out(1))
+        lr, lc = triplet(lin.sparsity())
         rows = [self._rows(k)[jr] for k in range(m)] + [m * (neq + 2) + lr]
         cols = [self._columns(k)[jc] for k in range(m)] + [lc]
-        values = ca.vertcat(_nonzeros(jac_k), ca.DM(lin.nonzeros()))
+        values = ca.vertcat(nonzeros(jac_k), ca.DM(lin.nonzeros()))
         g_all = constraints(g_k)
         for block in (clear, plane):
             if block is not None:
                 values = ca.vertcat(values, block[1])
                 rows, cols = rows + [block[2]], cols + [block[3]]
                 g_all = ca.vertcat(g_all, block[4])
-        jac = _scatter(values, np.concatenate(rows), np.concatenate(cols),
-                       g.numel(), nx_all)
+        jac = scatter(values, np.concatenate(rows), np.concatenate(cols), g.numel(), nx_all)
         jac_g = ca.Function("nlp_jac_g", [x_all, p], [g_all, jac], ["x", "p"],
                             ["g", "jac_g_x"])
 
@@ -786,23 +756,21 @@ class Loop2Problem:
             lam = ca.vertcat(ca.reshape(lam_g[:m * neq], neq, m), lam_g[m * neq:m * (neq + 1)].T,
                              lam_g[m * (neq + 1):m * (neq + 2)].T)
             hess_k = loc["hess"].map(m, shared + [False, True], [False])(*args, lam, lam_f)
-            hr, hc = _triplet(loc["hess"].sparsity_out(0))
-            h0r, h0c = _triplet(head.sparsity_out(2))
+            hr, hc = triplet(loc["hess"].sparsity_out(0))
+            h0r, h0c = triplet(head.sparsity_out(2))
             rows = [self._columns(k)[hr] for k in range(m)] + [h0r]
             cols = [self._columns(k)[hc] for k in range(m)] + [h0c]
-            values = ca.vertcat(_nonzeros(hess_k), _nonzeros(lam_f * hh0))
+            values = ca.vertcat(nonzeros(hess_k), nonzeros(lam_f * hh0))
             n_clear = 0 if clear is None else clear[0].numel()
             if clear is not None:
-                hv, hcr, hcc = self._mapped_hessian(
-                    loc_c, (rc, blocks), lam_g[n_base:n_base + n_clear], self._columns)
+                hv, hcr, hcc = mapped_hessian(loc_c, (rc, blocks), m,
+                                              lam_g[n_base:n_base + n_clear], self._columns)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
             if plane is not None:
-                hv, hcr, hcc = self._mapped_hessian(loc_p, plane_args,
-                                                    lam_g[n_base + n_clear:], plane_cols,
-                                                    plane_shared)
+                hv, hcr, hcc = mapped_hessian(loc_p, plane_args, m, lam_g[n_base + n_clear:],
+                                              plane_cols, plane_shared)
                 values, rows, cols = ca.vertcat(values, hv), rows + [hcr], cols + [hcc]
-            hess = _scatter(values, np.concatenate(rows), np.concatenate(cols), nx_all,
-                            nx_all)
+            hess = scatter(values, np.concatenate(rows), np.concatenate(cols), nx_all, nx_all)
             opts["hess_lag"] = ca.Function("nlp_hess_l", [x_all, p, lam_f, lam_g], [hess],
                                            ["x", "p", "lam_f", "lam_g"],
                                            ["triu_hess_gamma_x_x"])
@@ -1001,49 +969,3 @@ class _ClearanceFunctions(dict):
             raise KeyError(key)
         self[key] = value
         return value
-
-
-def determinant(a):
-    """det(a) of a square SX/MX matrix by Laplace expansion along the rows with each minor of
-    the lower rows computed once (n 2^(n-1) products: 352 SX instructions for 6 x 6 against
-    1992 for `casadi.det`, and a Hessian 2.8x smaller)."""
-    n = a.shape[0]
-    minors = {(j,): a[n - 1, j] for j in range(n)}
-    for r in range(n - 2, -1, -1):
-        new = {}
-        for cols in itertools.combinations(range(n), n - r):
-            acc = 0
-            for i, j in enumerate(cols):
-                term = a[r, j] * minors[cols[:i] + cols[i + 1:]]
-                acc = acc + term if i % 2 == 0 else acc - term
-            new[cols] = acc
-        minors = new
-    return minors[tuple(range(n))]
-
-
-def _triplet(sp: ca.Sparsity) -> tuple[np.ndarray, np.ndarray]:
-    """Rows and columns of the nonzeros of `sp`, in its order."""
-    rows, cols = sp.get_triplet()
-    return np.array(rows, dtype=np.int64), np.array(cols, dtype=np.int64)
-
-
-def _nonzeros(matrix) -> ca.MX:
-    """The structural nonzeros of an MX matrix as a dense column (column-major order)."""
-    return ca.sparsity_cast(matrix, ca.Sparsity.dense(matrix.nnz(), 1))
-
-
-def _scatter(values, rows: np.ndarray, cols: np.ndarray, nrow: int, ncol: int) -> ca.MX:
-    """The sparse nrow x ncol MX matrix with values[t] at (rows[t], cols[t]); values at the
-    same place are summed."""
-    key = cols.astype(np.int64) * nrow + rows
-    uniq, inv = np.unique(key, return_inverse=True)
-    sp = ca.Sparsity.triplet(nrow, ncol, (uniq % nrow).tolist(), (uniq // nrow).tolist())
-    if len(uniq) == len(key):
-        order = np.empty(len(key), dtype=np.int64)
-        order[inv] = np.arange(len(key))
-        nz = values[order.tolist()]
-    else:
-        gather = ca.DM(ca.Sparsity.triplet(len(uniq), len(key), inv.tolist(),
-                                           list(range(len(key)))), 1.0)
-        nz = ca.mtimes(gather, values)
-    return ca.sparsity_cast(nz, sp)

@@ -113,17 +113,17 @@ class _Proxy:
     @property
     def nlp(self):
         solver, terms, lbg, ubg = self._p.nlp
-        return (_Traced(solver, "full", self._sink, rows=self._p.n_clearance), terms, lbg,
+        return (_Traced(solver, "full", self._sink, rows=self._p.rowfns.n_clearance), terms, lbg,
                 ubg)
 
     @property
     def warm_solver(self):
-        return _Traced(self._p.warm_solver, "full", self._sink, rows=self._p.n_clearance)
+        return _Traced(self._p.warm_solver, "full", self._sink, rows=self._p.rowfns.n_clearance)
 
     def nlp_rows(self, cols, warm=False):
         solver, lbg, ubg, planes = self._p.nlp_rows(cols, warm)
         kind = self._kind("round")
-        unit = self._p.plane_unit_of_row
+        unit = self._p.rowfns.plane_unit_of_row
         rows = sum(1 for c in cols if unit[c] < 0)
         return _Traced(solver, kind, self._sink, len(planes), rows), lbg, ubg, planes
 

@@ -188,7 +188,7 @@ def test_nlp_derivatives_with_an_environment():
     task = dataclasses.replace(task, environment=env, bodies=BodySettings(
         tool_radius_m=0.03, payload_radius_m=0.04))
     problem = Loop2Problem(examples.planar_rrr(), task, build_trajectory(task))
-    assert problem.n_clearance > 0
+    assert problem.rowfns.n_clearance > 0
     solver, *_ = problem.nlp
     spec, _ = problem._spec
     rng = np.random.default_rng(3)
@@ -202,7 +202,7 @@ def test_nlp_derivatives_with_an_environment():
 
 def test_full_row_derivatives_are_built_on_first_use():
     """The NLP without rows and the rows' values do not build the Jacobian and Hessian
-    functions of every clearance row (`_ClearanceFunctions`); built later, they equal the
+    functions of every clearance row (rowfns.py `_ClearanceFunctions`); built later, they equal the
     ones made from the same SX at once, bit for bit."""
     from synth_cli.kinematics import examples
     from synth_cli.kinematics.nlp import Loop2Problem
@@ -210,11 +210,11 @@ def test_full_row_derivatives_are_built_on_first_use():
     task = load_task(TASKS / "scara_cell.yaml")
     problem = Loop2Problem(examples.scara_rrpr(), task, build_trajectory(task))
     problem.nlp_free  # noqa: B018
-    values = problem.clearance_values(np.zeros(problem.nx))
-    assert values.numel() == problem.m * problem.n_clearance > 0
-    loc = problem._clearance_functions(None)
+    values = problem.rowfns.clearance_values(np.zeros(problem.nx))
+    assert values.numel() == problem.m * problem.rowfns.n_clearance > 0
+    loc = problem.rowfns.clearance_functions(None)
     assert "jac" not in loc and "hess" not in loc
-    rc, blk, g, _ = problem._clearance_sx
+    rc, blk, g, _ = problem.rowfns.sx
     z, lam = ca.vertcat(rc, blk), ca.SX.sym("lam", g.numel())
     eager_jac = ca.Function("j", [rc, blk], [g, ca.jacobian(g, z)])
     eager_hess = ca.Function("h", [rc, blk, lam], [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])

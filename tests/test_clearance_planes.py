@@ -147,21 +147,21 @@ def test_nlp_with_planes_derivatives_and_layout():
     task = dataclasses.replace(task, environment=env,
                                bodies=BodySettings(link_radius_m=0.02))
     problem = Loop2Problem(examples.planar_rrr(), task, build_trajectory(task))
-    units = problem.plane_units
+    units = problem.rowfns.plane_units
     kinds = [u[0] for u in units]
     assert "self" in kinds and "box" in kinds
-    cols = tuple(range(problem.n_clearance))
+    cols = tuple(range(problem.rowfns.n_clearance))
     solver, lbg, ubg, planes = problem.nlp_rows(cols)
     assert planes == tuple(range(len(units)))
-    rows = tuple(c for c in cols if problem.plane_unit_of_row[c] < 0)
-    assert rows and all("ball" in problem.clearance_labels[c][1] for c in rows)
+    rows = tuple(c for c in cols if problem.rowfns.plane_unit_of_row[c] < 0)
+    assert rows and all("ball" in problem.rowfns.clearance_labels[c][1] for c in rows)
     nw = 4 * len(units) * problem.m
     assert solver.size_in("x0")[0] == problem.nx + nw
     assert solver.size_out("g")[0] == lbg.size == ubg.size
     spec, _ = problem._specs[(rows, planes)]
     rng = np.random.default_rng(4)
     x = rng.normal(size=problem.nx) * 0.5
-    x = np.concatenate([x, problem.plane_x0(x, planes)])
+    x = np.concatenate([x, problem.rowfns.plane_x0(x, planes)])
     assert x.size == problem.nx + nw
     p = np.concatenate([[1.0], NominalLinks().vector(problem.n)])
     lam_g = rng.normal(size=lbg.size)

@@ -147,7 +147,7 @@ def test_a_round_with_other_body_sizes_adopts_the_nlp_and_solves_like_a_fresh_bu
                           warm_start=first.candidates),
                synthesize(s, sized, np.random.default_rng(5), trajectory=traj, links=links)]
     p2, k2, _ = problems.cached_problem(s, sized, traj)
-    assert p2 is not p1 and p2.n_clearance == p1.n_clearance > 0
+    assert p2 is not p1 and p2.rowfns.n_clearance == p1.rowfns.n_clearance > 0
     assert p2.nlp_free is p1.nlp_free and p2._local is p1._local and k2 is k1
     assert p2.bodies.bodies != p1.bodies.bodies  # its own clearance rows
     problems.clear()

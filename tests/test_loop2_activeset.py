@@ -42,10 +42,10 @@ def test_screening_discards_colliding_starts():
     starts, _ = generate_starts(problem, kin, np.random.default_rng(4), 16)
     assert starts and all(s.screened for s in starts)
     for st in starts:
-        assert problem.clearances(st.q, st.rho).values.min() >= safety
+        assert problem.rowfns.clearances(st.q, st.rho).values.min() >= safety
     _, free, free_kin = _planar(self_collision=False, radius=0.08)
     loose, _ = generate_starts(free, free_kin, np.random.default_rng(4), 16)
-    worst = [problem.clearances(st.q, st.rho).values.min() for st in loose]
+    worst = [problem.rowfns.clearances(st.q, st.rho).values.min() for st in loose]
     assert min(worst) < safety  # the check can fail: unscreened samples collide
 
 
@@ -136,11 +136,11 @@ def test_active_set_results_satisfy_every_clearance_row():
         run = solve_start(problem, kin, x0, lbx, ubx, p)
         if run.status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
             continue
-        assert np.asarray(problem.clearance_values(run.x)).min() >= -tol
+        assert np.asarray(problem.rowfns.clearance_values(run.x)).min() >= -tol
         if run.steps > 1:
             more += 1
             free = free_solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=p)
-            assert np.asarray(problem.clearance_values(free["x"])).min() < -tol
+            assert np.asarray(problem.rowfns.clearance_values(free["x"])).min() < -tol
     assert more  # the planar optimum without bodies collides (test_collision_synthesis)
 
 
@@ -162,7 +162,7 @@ def test_known_rows_start_bounded_and_results_satisfy_every_row():
             used += 1
         if run.status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
             continue
-        assert np.asarray(problem.clearance_values(run.x)).min() >= -tol
+        assert np.asarray(problem.rowfns.clearance_values(run.x)).min() >= -tol
         if run.rows is not None and run.rows.any():
             known = run.rows if known is None else known | run.rows
     assert used
@@ -171,7 +171,7 @@ def test_known_rows_start_bounded_and_results_satisfy_every_row():
 def test_without_rows_one_plain_solve():
     """Nothing checked: one IPOPT solve of the plain NLP, the same x bit for bit."""
     task, problem, kin = _planar(self_collision=False)
-    assert problem.n_clearance == 0 and problem.nlp_free is problem.nlp
+    assert problem.rowfns.n_clearance == 0 and problem.nlp_free is problem.nlp
     st = generate_starts(problem, kin, np.random.default_rng(2), 1)[0][0]
     x0, lbx, ubx = _x0(problem, st)
     p = problem.parameters(NominalLinks(), st.sign)
@@ -191,10 +191,10 @@ def test_rows_ipopt_options_only_in_the_nlps_with_rows(monkeypatch):
     task = load_task(TASKS / "planar_pick_place.yaml")
     traj = build_trajectory(task)
     problem = N.Loop2Problem(examples.planar_rrr(), task, traj)
-    assert problem.n_clearance and problem.plane_units
+    assert problem.rowfns.n_clearance and problem.rowfns.plane_units
     problem.nlp_free  # noqa: B018
     problem.nlp  # noqa: B018
-    unit = problem.plane_unit_of_row
+    unit = problem.rowfns.plane_unit_of_row
     plane_row = int(np.flatnonzero(unit >= 0)[0])
     problem.nlp_rows((plane_row,))
     problem.nlp_rows((plane_row,), warm=True)
@@ -207,6 +207,6 @@ def test_rows_ipopt_options_only_in_the_nlps_with_rows(monkeypatch):
     free_task = dataclasses.replace(task, bodies=dataclasses.replace(task.bodies,
                                                                      self_collision=False))
     free = N.Loop2Problem(examples.planar_rrr(), free_task, traj)
-    assert not free.n_clearance
+    assert not free.rowfns.n_clearance
     free.nlp_free  # noqa: B018
     assert all("ipopt.max_soc" not in opts for _, opts in free._specs.values())

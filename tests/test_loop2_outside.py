@@ -155,7 +155,7 @@ def test_row_set_solvers_share_one_graph_and_solve_as_built_alone(monkeypatch):
         problem = N.Loop2Problem(examples.planar_rrr(), task, traj)
         return problem, ik.BatchKinematics(problem)
     problem, kin = fresh()
-    unit = problem.plane_unit_of_row
+    unit = problem.rowfns.plane_unit_of_row
     cols = tuple(int(c) for c in np.flatnonzero(unit >= 0)[:2])  # self pairs: planes
     assert cols
     st = generate_starts(problem, kin, np.random.default_rng(4), 1)[0][0]
@@ -166,7 +166,7 @@ def test_row_set_solvers_share_one_graph_and_solve_as_built_alone(monkeypatch):
 
     def solve(problem, warm):
         solver, lbg, ubg, planes = problem.nlp_rows(cols, warm)
-        w0 = problem.plane_x0(x0, planes)
+        w0 = problem.rowfns.plane_x0(x0, planes)
         free = np.tile(np.r_[1.0, 1.0, 1.0, np.inf], w0.size // 4)
         sol = solver(x0=np.concatenate([x0, w0]), lbx=np.concatenate([lbx, -free]),
                      ubx=np.concatenate([ubx, free]), lbg=lbg, ubg=ubg, p=p)

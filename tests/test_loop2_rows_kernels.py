@@ -1,5 +1,5 @@
 """Loop 2's compiled clearance-row and separating-plane functions (the NLPs with rows,
-`Loop2Problem._compiled_rows`): the planes' functions do not depend on the bodies' sizes nor
+`RowFunctions.compiled_rows`): the planes' functions do not depend on the bodies' sizes nor
 the safety distance (the radii are an input), compiled they equal CasADi's virtual machine
 bit for bit, their entries go through the checksummed compiled-code cache (a damaged one is
 rebuilt), and a solve with them gives the same starts, iterations and optima as without."""
@@ -18,9 +18,10 @@ import numpy as np
 import pytest
 
 from synth_cli.kinematics import kernels, synthesize
-from synth_cli.kinematics import nlp as nlp_module
+from synth_cli.kinematics import rowfns as rowfns_module
 from synth_cli.kinematics import separation as pl
-from synth_cli.kinematics.nlp import PLANES, Loop2Problem
+from synth_cli.kinematics.nlp import Loop2Problem
+from synth_cli.kinematics.rowfns import PLANES
 from synth_cli.kinematics.problems import clear
 from synth_cli.structures import enumerate_structures
 from synth_cli.symbolic.codecache import CodeCache, file_sha256
@@ -42,7 +43,7 @@ def _problem(task, name="S4RRPR1"):
 
 
 def _planes(problem) -> tuple[int, ...]:
-    return tuple(j for j, u in enumerate(problem.plane_units) if u[0] in PLANES)
+    return tuple(j for j, u in enumerate(problem.rowfns.plane_units) if u[0] in PLANES)
 
 
 def _random_args(f, rng, radii=None):
@@ -73,17 +74,17 @@ def test_plane_functions_do_not_depend_on_the_body_sizes():
         environment=dataclasses.replace(task.environment, safety_distance_m=0.017))
     a, b = _problem(task), _problem(other)
     planes = _planes(a)
-    assert len(planes) > 3 and any(a.plane_units[j][0] == "box" for j in planes)
-    fa, fb = a._plane_functions(planes), b._plane_functions(planes)
+    assert len(planes) > 3 and any(a.rowfns.plane_units[j][0] == "box" for j in planes)
+    fa, fb = a.rowfns.plane_functions(planes), b.rowfns.plane_functions(planes)
     for name in ("g", "jac", "hess"):
         assert fa[name].serialize() == fb[name].serialize(), name
     assert not np.array_equal(np.asarray(fa["radii"]), np.asarray(fb["radii"]))
     # the rows with numeric radii (as before the radii were an input)
-    rc, blk, _, _ = a._clearance_sx
+    rc, blk, _, _ = a.rowfns.sx
     w = ca.SX.sym("w", pl.VARIABLES * len(planes))
-    units = [a.plane_units[j] for j in planes]
+    units = [a.rowfns.plane_units[j] for j in planes]
     const = ca.Function("g", [rc, blk, w], [pl.plane_rows(
-        a._clearance_ends, units, a.bodies.radii, a.plane_safety, w)])
+        a.rowfns.ends, units, a.bodies.radii, a.rowfns.plane_safety, w)])
     rng = np.random.default_rng(4)
     for _ in range(20):
         args = _random_args(fa["g"], rng, fa["radii"])
@@ -98,11 +99,11 @@ from test_loop2_rows_kernels import TASKS, _assert_same, _planes, _problem, _row
 from synth_cli.errors import CacheWarning
 from synth_cli.task import load_task
 problem = _problem(load_task(TASKS / "scara_cell.yaml"))
-planes, rows = _planes(problem)[:5], _rows(problem)
+planes, rows, rf = _planes(problem)[:5], _rows(problem), problem.rowfns
 with warnings.catch_warnings(record=True) as caught:
     warnings.simplefilter("always")
-    loc_p, loc_c = problem._compiled_rows(None, planes), problem._compiled_rows(rows, None)
-vm_p, vm_c = problem._plane_functions(planes), problem._clearance_functions(rows)
+    loc_p, loc_c = rf.compiled_rows(None, planes), rf.compiled_rows(rows, None)
+vm_p, vm_c = rf.plane_functions(planes), rf.clearance_functions(rows)
 rng = np.random.default_rng(8)
 assert loc_p["g"] is vm_p["g"] and loc_c["g"] is vm_c["g"]  # g: the VM (derivatives)
 kinds = {loc[name].class_name() for loc in (loc_p, loc_c) for name in ("jac", "hess")}
@@ -116,7 +117,7 @@ print(sum(issubclass(w.category, CacheWarning) for w in caught), *sorted(kinds))
 def _rows(problem) -> tuple[int, ...]:
     """The clearance rows of a keypoint that are no plane (scara_cell: floor and the
     installation space)."""
-    return tuple(int(c) for c in np.flatnonzero(problem.plane_unit_of_row < 0))
+    return tuple(int(c) for c in np.flatnonzero(problem.rowfns.plane_unit_of_row < 0))
 
 
 def _child(tmp_path, mode: str) -> str:
@@ -149,7 +150,7 @@ def test_compiled_rows_equal_the_virtual_machine_and_use_the_cache(tmp_path):
     task = load_task(TASKS / "scara_cell.yaml")
     problem = _problem(dataclasses.replace(task, bodies=dataclasses.replace(
         task.bodies, link_radius_m=0.025)))
-    cache, fns = CodeCache(codegen), problem._plane_functions(_planes(problem)[:5])
+    cache, fns = CodeCache(codegen), problem.rowfns.plane_functions(_planes(problem)[:5])
     for name in ("jac", "hess"):  # present and intact (not loaded here: damaged below)
         entry = kernels._entry(problem.chain_key, fns[name], kernels.CFLAGS_QUICK)
         assert cache.check(*entry) is None and cache.path(*entry) in entries
@@ -176,7 +177,7 @@ def test_solve_with_compiled_rows_equals_the_virtual_machine(tmp_path, monkeypat
     traj = build_trajectory(task)
     out = {}
     for compiled in (False, True):
-        monkeypatch.setattr(nlp_module, "COMPILE_ROWS", compiled)
+        monkeypatch.setattr(rowfns_module, "COMPILE_ROWS", compiled)
         clear()
         out[compiled] = synthesize(structure, task, np.random.default_rng(3), trajectory=traj)
     clear()

@@ -105,7 +105,7 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
         t0 = time.perf_counter()
         lx, ux = lbx, ubx
         if planes:  # the planes' variables follow x (kinematics/separation.py)
-            w0 = problem.plane_x0(x, planes)
+            w0 = problem.rowfns.plane_x0(x, planes)
             x = np.concatenate([x, w0])
             n_only = np.tile(np.r_[1.0, 1.0, 1.0, np.inf], w0.size // 4)
             lx, ux = np.concatenate([lbx, -n_only]), np.concatenate([ubx, n_only])
@@ -117,7 +117,7 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
         return (stats["return_status"], np.asarray(sol["x"]).ravel()[:problem.nx],
                 float(sol["f"]))
 
-    nc = problem.n_clearance
+    nc = problem.rowfns.n_clearance
     active = np.zeros(nc, dtype=bool)  # rows of a keypoint, bounded at every keypoint
     full = False
     if nc and known is not None and known.any():
@@ -131,19 +131,19 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
     if not nc:
         return Run(status, its, seconds, f, x, steps, 0)
     tol = problem.task.solver.constr_viol_tol
-    threshold = problem.clearance_thresholds
+    threshold = problem.rowfns.clearance_thresholds
     for k in range(ROUNDS + 1):
         if status not in _CONVERGED:
             break
-        values = np.asarray(problem.clearance_values(x)).ravel()
+        values = np.asarray(problem.rowfns.clearance_values(x)).ravel()
         near = (~(values >= threshold)).reshape(problem.m, nc).any(axis=0)
         # the rows of the pairs that were planes hold (the planes are exact, and their slack
         # covers IPOPT's tolerance), also where a box's ball cover is conservative
-        planar = np.tile(np.isin(problem.plane_unit_of_row, planes), problem.m)
+        planar = np.tile(np.isin(problem.rowfns.plane_unit_of_row, planes), problem.m)
         if np.all((values >= -tol) | planar):  # every row holds at the keypoints (not NaN)
             # a pair left out may pass through its partner between keypoints
             close = _trajectory_pairs(problem, kin, x)
-            extra = np.array([lab in close for lab in problem.clearance_labels]) & ~active
+            extra = np.array([lab in close for lab in problem.rowfns.clearance_labels]) & ~active
             if not extra.any():
                 break
             near = near | extra

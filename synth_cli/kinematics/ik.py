@@ -252,7 +252,8 @@ def check_trajectory(problem, kin: BatchKinematics, rho, q, qd, js, sign: int,
                   f"{problem.task.conditioning.max_condition:g} between keypoints")
     elif jump.max() > 1e-6:
         reason = "the joint trajectory jumps between inverse-kinematics branches"
-    clearances = problem.clearances(q + shift, rho) if problem.checks_clearance else None
+    clearances = (problem.rowfns.clearances(q + shift, rho) if problem.rowfns.checks_clearance
+                  else None)
     worst = clearances.worst() if clearances is not None else None
     safety = problem.environment.safety_distance_m
     if not reason and worst is not None and worst[2] < safety - CLEARANCE_TOLERANCE:

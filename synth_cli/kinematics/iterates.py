@@ -22,14 +22,14 @@ def clearance_note(problem, runs) -> str:
     """'; k of N runs end with ... the closest: <body> / <other> at t = ... s (clearance
     ... mm)' for the (record, x) `runs` of one structure; empty when nothing is
     checked or every last iterate keeps the NLP's clearance bound."""
-    if not runs or not problem.checks_clearance:
+    if not runs or not problem.rowfns.checks_clearance:
         return ""
     bound = problem.environment.safety_distance_m + NLP_MARGIN_M
     short, best = 0, None
     for _, x in runs:
         rho, _, kq, _, _ = problem.unpack(np.asarray(x, float))
         rho = np.clip(rho, problem.rho_lo, problem.rho_hi)
-        worst = problem.clearances(kq, rho).worst()
+        worst = problem.rowfns.clearances(kq, rho).worst()
         if worst is None or not np.isfinite(worst[2]) or worst[2] >= bound - TOLERANCE_M:
             continue
         short += 1

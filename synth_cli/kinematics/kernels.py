@@ -23,7 +23,7 @@ uses what is in the cache, -O1 before -O0. All flag sets give the virtual machin
 bit for bit, so the mode and the cache's state change the time only.
 
 The NLPs with clearance rows or separating planes have their own row functions, one set per
-set of rows (`Loop2Problem._compiled_rows`); `ROWS_BUILD` says in which modes a missing one is
+set of rows (`RowFunctions.compiled_rows`); `ROWS_BUILD` says in which modes a missing one is
 compiled: in `compile` only (at -O0), as the few milliseconds they save per plane-NLP iteration
 do not repay their gcc within a run (docs/performance.md "Issue 12 and 15: the NLPs with
 rows"); every mode but `off` loads those in the cache.

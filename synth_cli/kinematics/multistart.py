@@ -142,10 +142,10 @@ def synthesize(structure: Structure, task: Task, rng: np.random.Generator, *,
 def _collision_note(problem: Loop2Problem, starts) -> str:
     """'; closest: <body> penetrates <other> at t = ... s ...' of the best unscreened start
     when its bodies collide at a keypoint (empty otherwise)."""
-    if not starts or starts[0].screened or not problem.checks_clearance:
+    if not starts or starts[0].screened or not problem.rowfns.checks_clearance:
         return ""
     st = starts[0]
-    worst = problem.clearances(st.q, st.rho).worst()
+    worst = problem.rowfns.clearances(st.q, st.rho).worst()
     safety = problem.environment.safety_distance_m
     if worst is None or worst[2] >= safety:
         return ""

@@ -14,6 +14,11 @@ Joint limits are travel ranges: where a joint's range sits is a design choice (h
 is mounted), so each joint has a decision variable c (the centre of its window) and
 q - c must stay inside the task's range shifted to zero mean. The candidate's chain gets the
 shift in its joint offsets, so its q lies inside the task's [lo, hi].
+
+With bodies, g ends with their clearance rows (in the NLP of an active set: some of them,
+some pairs as separating planes; kinematics/rowfns.py owns their functions,
+kinematics/activeset.py chooses the sets); kinematics/sparse.py assembles the sparse
+derivatives.
 """
 
 from __future__ import annotations
@@ -26,7 +31,6 @@ import casadi as ca
 import numpy as np
 
 from ..bodies import RobotBodies
-from ..bodies.shapes import ShapeKind
 from ..chain import Placement, is_joint_marker
 from ..dof import TaskDoF
 from ..errors import ConfigError
@@ -35,26 +39,18 @@ from ..symbolic import build_model
 from ..task.schema import Hessian, Task
 from ..task.trajectory import Trajectory
 from . import separation as pl
-from .clearance import ACTIVATION_BAND_M, NLP_MARGIN_M, capsule_ends, clearance_rows, self_rows
-from . import kernels as codegen
 from .kernels import kernels
 from .nominal import NominalLinks, nominal_delta
 from .plane import ToolPlane, tool_plane
+from .rowfns import RowFunctions
 from .sparse import determinant, mapped_block, mapped_hessian, nonzeros, scatter, triplet
 from .toolframe import UP, heading_axis, tool_placement
 
 CONDITION_MARGIN = 0.8  # the NLP bounds the condition number by this fraction of the limit
 JOINT_MARGIN = 0.01  # the NLP keeps q this fraction of the range inside the limits
 BRANCH_STEP = 0.1  # rad or m: Hermite step defect between consecutive keypoints
-# the kinds of active pairs that are separating planes (kinematics/separation.py), not rows:
-# body-body ("self") and body-box obstacle ("box")
-PLANES = frozenset({"self", "box"})
 MAX_ROW_SETS = 8  # NLPs with a subset of the clearance rows kept per problem (`nlp_rows`)
 LENGTH_KEYS = ("a", "b", "d")
-# the functions of the clearance rows and separating planes of the NLPs with rows compiled
-# where `kernels.ROWS_BUILD` and the cache say so (`_compiled_rows`); False: always CasADi's
-# virtual machine (the same values bit for bit)
-COMPILE_ROWS = True
 # the solvers evaluate the compiled keypoint g where there is one (`_nlpsol`); False: the
 # virtual machine's (the same values bit for bit)
 COMPILED_G = True
@@ -162,6 +158,9 @@ class Loop2Problem:
         tr = traj.twist_rate[:, self.rows] * self.row_scale
         self.v_ref = max(float(np.abs(ts).max()), 1e-2)
         self.a_ref = max(float(np.abs(tr).max()), 1e-2)
+        # the clearance rows and separating planes (kinematics/rowfns.py): they follow all
+        # other constraints of g (`_build`)
+        self.rowfns = RowFunctions(self)
 
     # -- bounds --------------------------------------------------------------------------
     def _bounds(self):
@@ -231,9 +230,9 @@ class Loop2Problem:
     # keypoint depends only on rho, the window centres c and that keypoint's block (q, qd,
     # qdd, tau). Its functions are built once for a generic keypoint (the keypoint's pose and
     # twist are inputs), mapped over the M keypoints and their derivatives scattered into the
-    # NLP's sparse Jacobian and Hessian. IPOPT gets these as grad_f, jac_g and hess_lag: the
-    # same derivatives as CasADi's own SX NLP (which colours the whole Hessian symbolically:
-    # 3.7 s and 3.3 M instructions for a 6R), for a build of about 0.1 s.
+    # NLP's sparse Jacobian and Hessian (kinematics/sparse.py). IPOPT gets these as grad_f,
+    # jac_g and hess_lag: the same derivatives as CasADi's own SX NLP (which colours the whole
+    # Hessian symbolically: 3.7 s and 3.3 M instructions for a 6R), for a build of about 0.1 s.
     def _keypoint_terms(self, q, qd, qdd, rho, sign, data, delta, tk: "TaskInputs"):
         """One keypoint's equalities, orientation measure, conditioning measure mu, model
         torques and condition index; `data` = (position, rotation 3 x 3, twist, twist rate)
@@ -343,89 +342,6 @@ class Loop2Problem:
                 "terms": ca.Function("kp_terms", ins, [ca.sumsqr(tau_model), ca.sumsqr(qd),
                                                        ci])}
 
-    # -- clearance block (bodies and environment, kinematics/clearance.py) -----------------
-    # Its own per-keypoint function of z = [rho, c, block] (only rho and q enter), mapped over
-    # the keypoints; its rows follow all other constraints of g, its Jacobian and Hessian parts
-    # are scattered like the keypoint functions' above.
-    @cached_property
-    def _clearance_sx(self):
-        """(rc, block, g_c, thresholds): every clearance row of a keypoint (SX)."""
-        n, nr = self.n, self.chain.n_rho
-        rc, blk = ca.SX.sym("rc", nr + n), ca.SX.sym("block", self.nb)
-        frames, t_ee = self.model.fk(blk[:n], rc[:nr])
-        labels: list = []
-        g, thr = clearance_rows(self.bodies, self.environment, frames, t_ee,
-                                ACTIVATION_BAND_M, labels)
-        self._clearance_labels = tuple(labels)
-        self._clearance_ends = capsule_ends(self.bodies, frames, t_ee)
-        return rc, blk, g, thr
-
-    @property
-    def clearance_labels(self) -> tuple[tuple[str, str], ...]:
-        """Per clearance row of a keypoint: its pair label (`RobotBodies.clearances`)."""
-        self._clearance_sx  # noqa: B018
-        return self._clearance_labels
-
-    @cached_property
-    def _clearance_fns(self) -> dict:
-        return {}
-
-    def _clearance_functions(self, cols: tuple[int, ...] | None):
-        """g_c (>= 0) of the rows `cols` of a keypoint (None: all), its Jacobian in z and the
-        triangle of lam . g_c's Hessian (those two built on first use); None when there are
-        no such rows."""
-        if cols not in self._clearance_fns:
-            rc, blk, g, thr = self._clearance_sx
-            if cols is not None:
-                g, thr = g[list(cols)], thr[list(cols)]
-            self._clearance_fns[cols] = None if g.numel() == 0 else _ClearanceFunctions(
-                rc, blk, g, thr)
-        return self._clearance_fns[cols]
-
-    @property
-    def _clearance_local(self) -> dict[str, ca.Function] | None:
-        """`_clearance_functions` of every row."""
-        return self._clearance_functions(None)
-
-    @property
-    def checks_clearance(self) -> bool:
-        """Anything to check: self-collision pairs or a non-empty environment."""
-        return bool(self.bodies.self_pairs) or (not self.environment.empty
-                                                and len(self.bodies.bodies) > 0)
-
-    def clearances(self, q: np.ndarray, rho: np.ndarray, below: float | None = None):
-        """Exact `Clearances` of every checked pair at joint positions q (S, n) (the
-        problem's joint coordinates); with `below`, exact where below it (for checks that
-        only ask which fall below: `RobotBodies.clearances`)."""
-        from ..bodies import frames_at
-        a, b = self.bodies.endpoints(*frames_at(self.model, q, rho))
-        return self.bodies.clearances(a, b, self.environment, below=below)
-
-    @cached_property
-    def clearance_thresholds(self) -> np.ndarray:
-        """(M nc,): per clearance row of g, its value at ACTIVATION_BAND_M more distance than
-        the row requires (kinematics/clearance.py `clearance_rows`)."""
-        loc = self._clearance_local
-        return np.zeros(0) if loc is None else np.tile(loc["thresholds"], self.m)
-
-    @cached_property
-    def clearance_values(self) -> ca.Function:
-        """x (nx) -> the clearance rows of g (M nc, keypoint-major like g), or None."""
-        loc = self._clearance_local
-        if loc is None:
-            return None
-        nrc = self.chain.n_rho + self.n
-        x = ca.MX.sym("x", self.nx)
-        g = loc["g"].map(self.m, [True, False], [False])(
-            x[:nrc], ca.reshape(x[nrc:], self.nb, self.m))
-        return ca.Function("clearance_values", [x], [ca.vec(g)])
-
-    @property
-    def n_clearance(self) -> int:
-        """Clearance constraints per keypoint."""
-        loc = self._clearance_local
-        return 0 if loc is None else loc["g"].numel_out(0)
-
     def _size(self, rho):
         if not self.length_params:
             return type(rho)(0)
@@ -482,14 +398,14 @@ class Loop2Problem:
     def nlp(self):
         """(solver, objective-terms function (x, links) -> effort, size, velocity, cond,
         total; lbg, ubg) built once; solver p = `parameters(links, sign)`. g ends with the
-        clearance rows (`clearance_rows`)."""
+        clearance rows (`rowfns`)."""
         return self._build(None)
 
     @cached_property
     def nlp_free(self):
         """`nlp` without the clearance rows (the same NLP when nothing is checked): the first
         solve of every start (kinematics/activeset.py)."""
-        return self._build(()) if self.n_clearance else self.nlp
+        return self._build(()) if self.rowfns.n_clearance else self.nlp
 
     @cached_property
     def _kernels(self) -> dict[str, ca.Function]:
@@ -514,9 +430,10 @@ class Loop2Problem:
         for name in self.SHARED:
             if name in donor.__dict__:
                 self.__dict__[name] = donor.__dict__[name]
-        if not donor._specs or bool(self.n_clearance) != bool(donor.n_clearance):
+        with_rows = bool(self.rowfns.n_clearance)
+        if not donor._specs or with_rows != bool(donor.rowfns.n_clearance):
             return  # nothing built (a structure without screened starts), or other NLPs
-        names, spec = (self.SHARED_FREE, ()) if self.n_clearance else (self.SHARED_ALL, None)
+        names, spec = (self.SHARED_FREE, ()) if with_rows else (self.SHARED_ALL, None)
         if spec not in donor._specs:
             return
         self._specs[spec] = donor._specs[spec]
@@ -534,14 +451,15 @@ class Loop2Problem:
         """(solver, lbg, ubg, planes) of the NLP with only the clearance rows `cols` of every
         keypoint (indices into a keypoint's rows; built once per set and kept; the cold and
         the warm solver of a set share one NLP graph, as `nlp` and `warm_solver` do). The rows
-        of a pair of a kind in PLANES are its separating plane (kinematics/separation.py):
-        `planes` lists those pairs (indices into `plane_units`), and the solver's x is x
-        (nx) followed by their variables (`plane_x0`)."""
+        of a pair of a kind in `rowfns.PLANES` are its separating plane
+        (kinematics/separation.py): `planes` lists those pairs (indices into
+        `rowfns.plane_units`), and the solver's x is x (nx) followed by their variables
+        (`rowfns.plane_x0`)."""
         key = (tuple(int(c) for c in cols), warm)
         if key not in self._subsets:
             if len(self._subsets) >= 2 * MAX_ROW_SETS:
                 self._subsets.clear()
-            unit = self.plane_unit_of_row
+            unit = self.rowfns.plane_unit_of_row
             planes = tuple(sorted({int(unit[c]) for c in key[0] if unit[c] >= 0}))
             rows = tuple(c for c in key[0] if unit[c] < 0)
             spec_key = (rows, planes) if planes else rows
@@ -555,105 +473,6 @@ class Loop2Problem:
                                   spec_key, WARM_IPOPT[self.dof] if warm else None)
             self._subsets[key] = (solver, lbg, ubg, planes)
         return self._subsets[key]
-
-    @cached_property
-    def plane_units(self) -> list[tuple]:
-        """The pairs that can be separating planes (`planes.plane_rows`): ("self", i, k)
-        per self-collision pair with a row, ("box", i, obstacle) per body and box obstacle."""
-        units = [("self", i, k) for i, k in self_rows(self.bodies, self.environment)]
-        return units + [("box", i, ob) for ob in self.environment.obstacles
-                        if ob.kind is ShapeKind.BOX for i in range(len(self.bodies.bodies))]
-
-    @cached_property
-    def plane_unit_of_row(self) -> np.ndarray:
-        """Per clearance row of a keypoint: the index in `plane_units` of its pair when that
-        pair's kind is in PLANES, else -1."""
-        names = self.bodies.names
-        label = {(names[u[1]], names[u[2]] if u[0] == "self" else f"obstacle {u[2].name}"): j
-                 for j, u in enumerate(self.plane_units) if u[0] in PLANES}
-        return np.array([label.get(lab, -1) for lab in self.clearance_labels], dtype=int)
-
-    def plane_x0(self, x: np.ndarray, planes: tuple[int, ...]) -> np.ndarray:
-        """The plane variables (M * 4 len(planes), keypoint-major) from the closest points of
-        the pairs `planes` at x's keypoints."""
-        if not planes:
-            return np.zeros(0)
-        nrc = self.chain.n_rho + self.n
-        pts = np.asarray(self._capsule_points(x[:nrc], np.reshape(
-            x[nrc:self.nx], (self.m, self.nb)).T)).T.reshape(self.m, 2, -1, 3)
-        units = [self.plane_units[j] for j in planes]
-        return pl.plane_start(pts[:, 0], pts[:, 1], units, self.bodies.radii,
-                              self.plane_safety).ravel()
-
-    @cached_property
-    def _capsule_points(self) -> ca.Function:
-        """(rc, blocks (nb x M)) -> (6 nb x M): per keypoint every body's a, then every b."""
-        rc, blk, _, _ = self._clearance_sx
-        ends = self._clearance_ends
-        f = ca.Function("capsule_points", [rc, blk], [ca.vertcat(
-            *[a for a, _ in ends], *[b for _, b in ends])])
-        return f.map(self.m, [True, False], [False])
-
-    @cached_property
-    def _plane_fns(self) -> dict:
-        return {}
-
-    def _plane_functions(self, planes: tuple[int, ...]) -> dict:
-        """g (the planes' rows of a keypoint), Jacobian and Hessian triangle in [z, w] of one
-        keypoint (w: its plane variables), inputs (rc, block, w, r, [lam]) with r the
-        radii r' of the rows ("radii": its value, `separation.plane_radii`): an input, so
-        that the functions (and their compiled code) do not depend on the bodies' sizes, and
-        the pipeline's rounds 2 and 3 reuse round 1's."""
-        if planes not in self._plane_fns:
-            rc, blk, _, _ = self._clearance_sx
-            w = ca.SX.sym("w", pl.VARIABLES * len(planes))
-            units = [self.plane_units[j] for j in planes]
-            radii = pl.plane_radii(units, self.bodies.radii, self.plane_safety)
-            r = ca.SX.sym("r", radii.size)
-            g = pl.plane_rows(self._clearance_ends, units, self.bodies.radii,
-                              self.plane_safety, w, r)
-            zw, lam = ca.vertcat(rc, blk, w), ca.SX.sym("lam", g.numel())
-            self._plane_fns[planes] = {
-                "g": ca.Function("kp_plane_g", [rc, blk, w, r], [g]),
-                "jac": ca.Function("kp_plane_jac", [rc, blk, w, r], [g, ca.jacobian(g, zw)]),
-                "hess": ca.Function("kp_plane_hess", [rc, blk, w, r, lam],
-                                    [ca.triu(ca.hessian(ca.dot(lam, g), zw)[0])]),
-                "radii": ca.DM(radii)}
-        return self._plane_fns[planes]
-
-    @property
-    def plane_safety(self) -> float:
-        """The distance the planes keep beyond the radii: safety distance plus NLP margin."""
-        return self.environment.safety_distance_m + NLP_MARGIN_M
-
-    @cached_property
-    def _rows_compiled(self) -> dict:
-        return {}
-
-    def _compiled_rows(self, cols: tuple[int, ...] | None, planes: tuple[int, ...] | None):
-        """The functions of the clearance rows `cols` (`_clearance_functions`; None when
-        `planes` is given) or of the separating planes `planes` (`_plane_functions`), with
-        the Jacobian and the Hessian compiled where `SYNTH_LOOP2_CODEGEN` and
-        `kernels.ROWS_BUILD` say so (kinematics/kernels.py: built in `compile` mode, loaded in
-        every mode but `off`; the keypoint functions' cache and flags, the same values bit
-        for bit); looked up once per set and problem. None when there are no such rows. g
-        stays in the virtual machine: the NLP's g must have derivatives (nlpsol builds its
-        gradient of the Lagrangian from it), a compiled function has none."""
-        if not COMPILE_ROWS:
-            return (self._plane_functions(planes) if planes is not None
-                    else self._clearance_functions(cols))
-        key = ("planes", planes) if planes is not None else ("rows", cols)
-        if key not in self._rows_compiled:
-            loc = (self._plane_functions(planes) if planes is not None
-                   else self._clearance_functions(cols))
-            names = ("jac", "hess") if self.exact_hessian else ("jac",)
-            if loc is not None:
-                loc = kernels(self.chain_key, {k: loc[k] for k in ("g", *names)}, names=names,
-                              build=codegen.ROWS_BUILD)
-                if planes is not None:
-                    loc["radii"] = self._plane_functions(planes)["radii"]
-            self._rows_compiled[key] = loc
-        return self._rows_compiled[key]
 
     def _plane_columns(self, k: int, nw: int) -> np.ndarray:
         """Indices in the NLP's x of keypoint k's [z, w] (w: nw plane variables)."""
@@ -701,12 +520,12 @@ class Loop2Problem:
         g_kp = g if loc["g"] is self._local["g"] or not COMPILED_G else constraints(
             loc["g"].map(m, shared, [False])(*args))
         n_base = g.numel()
-        loc_c = self._compiled_rows(which, None) if self.n_clearance else None
+        loc_c = self.rowfns.compiled_rows(which, None) if self.rowfns.n_clearance else None
         clear = None if loc_c is None else mapped_block(loc_c, (rc, blocks), m, n_base,
                                                          self._columns)
         if clear is not None:
             g, g_kp = ca.vertcat(g, clear[0]), ca.vertcat(g_kp, clear[0])
-        loc_p = self._compiled_rows(None, planes) if nw else None
+        loc_p = self.rowfns.compiled_rows(None, planes) if nw else None
         plane_cols = partial(self._plane_columns, nw=nw)
         plane_args, plane_shared = None, [True, False, False, True]
         if nw:
@@ -776,7 +595,7 @@ class Loop2Problem:
                                            ["triu_hess_gamma_x_x"])
         half = self.half_range
         nc = 0 if loc_c is None else loc_c["g"].numel_out(0)
-        nc += sum(pl.unit_rows(self.plane_units[j]) for j in planes)
+        nc += sum(pl.unit_rows(self.rowfns.plane_units[j]) for j in planes)
         plane = [] if self.plane is None else [self.plane.rhs / self.length_m]
         lbg = np.concatenate([np.zeros(m * neq),
                               np.full(m, 0.0 if self.dof is TaskDoF.GENERAL else -0.5),
@@ -831,9 +650,9 @@ class Loop2Problem:
 
     def _warm(self, cols) -> ca.Function:
         (self.nlp if cols is None else self.nlp_free)  # noqa: B018
-        suffix = "_warm" if cols is None or not self.n_clearance else "_free_warm"
+        suffix = "_warm" if cols is None or not self.rowfns.n_clearance else "_free_warm"
         return self._nlpsol(f"loop2_{self.structure.name}{suffix}",
-                            cols if self.n_clearance else None, WARM_IPOPT[self.dof])
+                            cols if self.rowfns.n_clearance else None, WARM_IPOPT[self.dof])
 
     @cached_property
     def warm_solver(self) -> ca.Function:
@@ -845,7 +664,7 @@ class Loop2Problem:
     @cached_property
     def warm_solver_free(self) -> ca.Function:
         """`warm_solver` without the clearance rows."""
-        return self._warm(()) if self.n_clearance else self.warm_solver
+        return self._warm(()) if self.rowfns.n_clearance else self.warm_solver
 
     @property
     def chain_key(self) -> str:
@@ -943,29 +762,3 @@ class TaskInputs:
                              ca.horzcat(i6[2], i6[4], i6[5]))
         return cls(v[0], v[1], v[2], v[3], v[4:7], v[7], v[8:11], inertia, v[17:20],
                    v[20:20 + n], v[20 + n], v[21 + n], v[22 + n], v[23 + n], v[24 + n])
-
-
-class _ClearanceFunctions(dict):
-    """"thresholds" and "g" of a set of clearance rows of a keypoint; "jac" (g and its
-    Jacobian in z = [rc, block]) and "hess" (the triangle of lam . g's Hessian) are built on
-    first use: the problem's rows count and values (`n_clearance`, `clearance_values`, the
-    active set's tests) need only g, and the NLP with every row, which needs the derivatives
-    of all of them, is built only when a start needs it (kinematics/activeset.py)."""
-
-    def __init__(self, rc, blk, g, thr):
-        super().__init__(thresholds=thr, g=ca.Function("kp_clear_g", [rc, blk], [g]))
-        self._sx = (rc, blk, g)
-
-    def __missing__(self, key):
-        rc, blk, g = self._sx
-        z = ca.vertcat(rc, blk)
-        if key == "jac":
-            value = ca.Function("kp_clear_jac", [rc, blk], [g, ca.jacobian(g, z)])
-        elif key == "hess":
-            lam = ca.SX.sym("lam", g.numel())
-            value = ca.Function("kp_clear_hess", [rc, blk, lam],
-                                [ca.triu(ca.hessian(ca.dot(lam, g), z)[0])])
-        else:
-            raise KeyError(key)
-        self[key] = value
-        return value

@@ -3,9 +3,10 @@ per-keypoint functions mapped over the M keypoints, their nonzeros scattered int
 sparse Jacobian and Hessian by the rows and columns they have in g and x.
 
 `mapped_block` and `mapped_hessian` do so for a set of keypoint functions "g", "jac", "hess"
-(the clearance rows and separating planes); `triplet`, `nonzeros` and `scatter` are the
-pieces the NLP's own keypoint functions use as well. `determinant`: the conditioning
-measure's determinant with fewer instructions and a smaller Hessian than `casadi.det`.
+(the clearance rows and separating planes, kinematics/rowfns.py); `triplet`, `nonzeros` and
+`scatter` are the pieces the NLP's own keypoint functions use as well. `determinant`: the
+conditioning measure's determinant with fewer instructions and a smaller Hessian than
+`casadi.det`.
 """
 
 from __future__ import annotations

@@ -97,7 +97,7 @@ def _batch(problem: Loop2Problem, kin: BatchKinematics, rho: np.ndarray, q: np.n
         err = np.where(bad, np.inf, err)
         if k == 0 and prune:
             alive = err <= 1e-8
-            if alive.any() and problem.checks_clearance:
+            if alive.any() and problem.rowfns.checks_clearance:
                 alive[alive] = _collision(problem, rho[alive], q[alive][:, None]) == 0
             first = (q, qd, qdd, err, det, mu)
             keep = np.flatnonzero(alive)
@@ -149,7 +149,7 @@ def _violation(problem: Loop2Problem, q, qd, qdd, err, det, mu):
 def _collision(problem: Loop2Problem, rho, q) -> np.ndarray:
     """Per start: the sum over keypoints and checked pairs of how far the clearance falls
     short of the safety distance (0: collision-free at every keypoint)."""
-    if not problem.checks_clearance:
+    if not problem.rowfns.checks_clearance:
         return np.zeros(q.shape[0])
     count, m, n = q.shape
     frames, t_ee = frames_at(problem.model, q.reshape(-1, n), np.repeat(rho, m, axis=0))
@@ -169,7 +169,7 @@ def _ahead(problem: Loop2Problem, prune: bool, rounds: int, good: int, need: int
     mostly per keypoint, not per sample, so rounds drawn together cost little more than one
     (scara_cell: 64 samples 25 ms, 192 samples 33 ms CPU)."""
     left = ROUNDS - rounds
-    if not (prune and problem.checks_clearance) or not rounds:
+    if not (prune and problem.rowfns.checks_clearance) or not rounds:
         return 1
     if not good:
         return left

@@ -37,7 +37,9 @@ def test_no_screened_start_means_infeasible_without_ipopt():
 
 
 def test_fallback_starts_run_ipopt_from_unscreened_designs():
-    task = _cramped(2)
+    task = _cramped(2)  # every fallback start: the first ends infeasible, so the stop is off
+    task = dataclasses.replace(task, solver=dataclasses.replace(task.solver,
+                                                                stop_after_infeasible=0))
     res = synthesize(examples.planar_rrr(), task, np.random.default_rng(1),
                      trajectory=build_trajectory(task))
     assert len(res.starts) == 2 and not any(s.screened for s in res.starts)
@@ -96,8 +98,10 @@ def _stubbed_statuses(monkeypatch, statuses, infeasible):
     monkeypatch.setattr(multistart, "solve_start", stub)
     monkeypatch.setattr(multistart, "generate_starts", starts)
     task = load_task(Path(__file__).parent / "resources" / "tiny_2t1r.yaml")
-    task = dataclasses.replace(task, solver=dataclasses.replace(
-        task.solver, starts=len(statuses), stop_after_infeasible=infeasible))
+    solver = dataclasses.replace(task.solver, starts=len(statuses))
+    if infeasible is not None:  # None: the default (the tiny task does not set the key)
+        solver = dataclasses.replace(solver, stop_after_infeasible=infeasible)
+    task = dataclasses.replace(task, solver=solver)
     res = synthesize(examples.planar_rrr(), task, np.random.default_rng(1),
                      trajectory=build_trajectory(task))
     assert [s.status.value for s in res.starts] == calls
@@ -124,3 +128,15 @@ def test_stop_after_infeasible_ignores_the_iteration_cap_and_converged_starts(mo
     for statuses in ([CAP] * 6, [IPD] + [CAP] * 5, [OK, IPD, IPD, IPD, IPD, IPD],
                      [IPD, OK, IPD, IPD, IPD, IPD], [CAP, OK, IPD, IPD, CAP, IPD]):
         assert _stubbed_statuses(monkeypatch, statuses, 2) == statuses
+
+
+def test_stop_after_infeasible_by_default_stops_at_the_first_infeasible_start(monkeypatch):
+    # the default is 1 (docs/performance.md "Issue 15: stop after the first infeasible
+    # start"): no start after one that ended infeasible before any converged
+    assert _stubbed_statuses(monkeypatch, [IPD, OK, OK, OK, OK, OK], None) == [IPD]
+    assert _stubbed_statuses(monkeypatch, [CAP, IPD, OK, OK, OK, OK], None) == [CAP, IPD]
+    statuses = [OK, IPD, IPD, CAP, OK, IPD]  # after a converged start: every start
+    assert _stubbed_statuses(monkeypatch, statuses, None) == statuses
+    # a task that sets 2 keeps the rule of before (a converged start after one infeasible)
+    statuses = [IPD, OK, IPD, IPD, IPD, IPD]
+    assert _stubbed_statuses(monkeypatch, statuses, 2) == statuses

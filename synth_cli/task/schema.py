@@ -126,10 +126,11 @@ class SolverSettings:
     stop_after_failures: int = 0
     # stop the multistart once F starts ended with IPOPT's Infeasible_Problem_Detected
     # before any start converged (starts at the iteration cap do not count: with bodies they
-    # may converge with more iterations); 0: never. Replayed on 185 structures of the four
-    # examples (benchmarks/multistart_policies.py, docs/performance.md): F = 2 kept every
-    # status and optimum, -20 % of the 3T3R sample's IPOPT CPU
-    stop_after_infeasible: int = 2
+    # may converge with more iterations); 0: never. Whole runs of the examples
+    # (docs/performance.md "Issue 15: stop after the first infeasible start"): F = 1 kept
+    # every status and objective of F = 2 (the default until December 2026) and takes 37 %
+    # off the loop 2 of the structures that end infeasible in IPOPT
+    stop_after_infeasible: int = 1
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import interrupts
 from ..bodies import frames_at
 from ..bodies.sweep import pairs_below
 from .clearance import NLP_MARGIN_M
@@ -110,6 +111,7 @@ def solve_start(problem: Loop2Problem, kin, x0, lbx, ubx, p, *, warm: bool = Fal
             n_only = np.tile(np.r_[1.0, 1.0, 1.0, np.inf], w0.size // 4)
             lx, ux = np.concatenate([lbx, -n_only]), np.concatenate([ubx, n_only])
         sol = solver(x0=x, lbx=lx, ubx=ux, lbg=lo, ubg=hi, p=p)
+        interrupts.check()  # IPOPT ends a solve on a stop signal and swallows it
         seconds += time.perf_counter() - t0
         stats = solver.stats()
         its += int(stats["iter_count"])

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
+from .. import interrupts
 from ..errors import ConfigError
 
 log = logging.getLogger(__name__)
@@ -131,7 +132,9 @@ class InlineExecutor:
 
     def run(self, jobs: list[Job]) -> Iterator[Outcome]:
         for job in jobs:
-            yield Outcome(job.key, job.fn(job.arg))
+            value = job.fn(job.arg)
+            interrupts.check()  # a stop swallowed inside the job: its outcome is not kept
+            yield Outcome(job.key, value)
 
     def close(self) -> None:
         pass

@@ -18,16 +18,13 @@ import os
 import signal
 import time
 
+from .. import interrupts
+from ..interrupts import Stopped  # noqa: F401 - the pipeline's name for it
+
 SIGNALS = (signal.SIGTERM, signal.SIGHUP)
 HOLD_ENV = "SYNTH_TEST_HOLD"
 
 
-class Stopped(KeyboardInterrupt):
-    """A stop signal other than SIGINT arrived."""
-
-    def __init__(self, signum: int):
-        super().__init__(signal.Signals(signum).name)
-        self.signum = int(signum)
 
 
 def signal_number(exc: BaseException) -> int:
@@ -45,13 +42,16 @@ def signal_name(signum: int) -> str:
 
 @contextlib.contextmanager
 def stop_on_signals():
-    """Within: SIGTERM and SIGHUP raise `Stopped` (once). Restores the old handlers."""
+    """Within: SIGTERM and SIGHUP raise `Stopped` (once) and are recorded for
+    `interrupts.check`, which raises it again where something swallowed it (CasADi's IPOPT
+    interface does). Restores the old handlers and clears the record."""
     fired = []
 
     def handler(signum, frame):
         if fired:
             return
         fired.append(signum)
+        interrupts.request(signum)
         raise Stopped(signum)
 
     old = {}
@@ -65,6 +65,7 @@ def stop_on_signals():
     finally:
         for s, h in old.items():
             signal.signal(s, h)
+        interrupts.clear()
 
 
 def hold_for_tests() -> None:

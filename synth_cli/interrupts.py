@@ -31,6 +31,11 @@ def request(signum: int) -> None:
         _pending.append(int(signum))
 
 
+def requested() -> int | None:
+    """The recorded stop signal, if any."""
+    return _pending[0] if _pending else None
+
+
 def clear() -> None:
     _pending.clear()
 
@@ -38,4 +43,4 @@ def clear() -> None:
 def check() -> None:
     """Raise `Stopped` if a stop signal was recorded (again, if something swallowed it)."""
     if _pending:
-        raise Stopped(_pending[0])
+        raise Stopped(requested())

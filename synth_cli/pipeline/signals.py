@@ -25,8 +25,6 @@ SIGNALS = (signal.SIGTERM, signal.SIGHUP)
 HOLD_ENV = "SYNTH_TEST_HOLD"
 
 
-
-
 def signal_number(exc: BaseException) -> int:
     """The signal behind an interrupt: SIGINT for a plain KeyboardInterrupt."""
     return getattr(exc, "signum", int(signal.SIGINT))
@@ -45,12 +43,10 @@ def stop_on_signals():
     """Within: SIGTERM and SIGHUP raise `Stopped` (once) and are recorded for
     `interrupts.check`, which raises it again where something swallowed it (CasADi's IPOPT
     interface does). Restores the old handlers and clears the record."""
-    fired = []
 
     def handler(signum, frame):
-        if fired:
+        if interrupts.requested() is not None:  # only the first signal interrupts
             return
-        fired.append(signum)
         interrupts.request(signum)
         raise Stopped(signum)
 

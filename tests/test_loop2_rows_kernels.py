@@ -20,6 +20,7 @@ import pytest
 from synth_cli.kinematics import kernels, synthesize
 from synth_cli.kinematics import rowfns as rowfns_module
 from synth_cli.kinematics import separation as pl
+from synth_cli.kinematics.clearance import nlp_clearance_m
 from synth_cli.kinematics.nlp import Loop2Problem
 from synth_cli.kinematics.rowfns import PLANES
 from synth_cli.kinematics.problems import clear
@@ -84,7 +85,7 @@ def test_plane_functions_do_not_depend_on_the_body_sizes():
     w = ca.SX.sym("w", pl.VARIABLES * len(planes))
     units = [a.rowfns.plane_units[j] for j in planes]
     const = ca.Function("g", [rc, blk, w], [pl.plane_rows(
-        a.rowfns.ends, units, a.bodies.radii, a.rowfns.plane_safety, w)])
+        a.rowfns.ends, units, a.bodies.radii, nlp_clearance_m(a.environment), w)])
     rng = np.random.default_rng(4)
     for _ in range(20):
         args = _random_args(fa["g"], rng, fa["radii"])

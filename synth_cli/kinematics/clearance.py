@@ -51,6 +51,13 @@ _EPS = 1e-9
 SEGMENT_REG_M2 = 1e-5
 
 
+def nlp_clearance_m(env: Environment) -> float:
+    """The clearance loop 2's NLP requires of every checked pair at the keypoints: the
+    safety distance plus NLP_MARGIN_M (its clearance rows here, its separating planes
+    kinematics/separation.py, the infeasible reason's note kinematics/iterates.py)."""
+    return env.safety_distance_m + NLP_MARGIN_M
+
+
 def _clamp(x):
     return ca.fmin(ca.fmax(x, 0), 1)
 
@@ -103,7 +110,7 @@ def capsule_ends(bodies: RobotBodies, frames, t_ee) -> list[tuple]:
 def self_rows(bodies: RobotBodies, env: Environment) -> list[tuple[int, int]]:
     """The self-collision pairs (i, k) with a row, in row order: the first rows of
     `clearance_rows`."""
-    r, safety = bodies.radii, env.safety_distance_m + NLP_MARGIN_M
+    r, safety = bodies.radii, nlp_clearance_m(env)
     return [(i, k) for i, k in bodies.self_pairs if r[i] + r[k] + safety > 0]
 
 
@@ -123,7 +130,7 @@ def clearance_rows(bodies: RobotBodies, env: Environment, frames, t_ee, band_m: 
     names = [b.name for b in bodies.bodies]
     ends = capsule_ends(bodies, frames, t_ee)
     r = bodies.radii
-    safety = env.safety_distance_m + NLP_MARGIN_M
+    safety = nlp_clearance_m(env)
     g, thr = [], []
     for i, k in self_rows(bodies, env):
         c = r[i] + r[k] + safety

@@ -16,7 +16,6 @@ from .result import TrajectoryCheck
 
 POSE_TOLERANCE = 1e-8  # m and rad, along the whole trajectory
 MAX_STEP = 0.3  # largest Newton step per joint (rad or m)
-CLEARANCE_TOLERANCE = 1e-6  # m: the exact check accepts clearances this much below the safety
 IK_MEMO = 8  # trajectory_ik results kept per BatchKinematics (a structure has 8 starts)
 
 
@@ -256,7 +255,7 @@ def check_trajectory(problem, kin: BatchKinematics, rho, q, qd, js, sign: int,
                   else None)
     worst = clearances.worst() if clearances is not None else None
     safety = problem.environment.safety_distance_m
-    if not reason and worst is not None and worst[2] < safety - CLEARANCE_TOLERANCE:
+    if not reason and worst is not None and worst[2] < problem.environment.check_bound_m:
         (body, other), k, value = worst
         what = "penetrates" if value < 0 else "comes within"
         reason = (f"{body} {what} {other} at t = {traj.t_s[k]:.3f} s (clearance "

@@ -2,18 +2,18 @@
 design from any start: the clearance of IPOPT's last iterates at the keypoints.
 
 Loop 2's NLP requires every checked clearance >= safety distance + `NLP_MARGIN_M` at the
-keypoints (`kinematics/clearance.py`); screened starts clear the safety distance there, so a
-run can end infeasible at its clearance rows. `clearance_note` names, over the runs whose last
-iterate has a keypoint clearance below that bound, the one that came closest to it: its
-tightest pair (the two bodies, or a body and the obstacle, floor or installation space), the
-keypoint's time and the clearance.
+keypoints (`kinematics/clearance.py` `nlp_clearance_m`); screened starts clear the safety
+distance there, so a run can end infeasible at its clearance rows. `clearance_note` names,
+over the runs whose last iterate has a keypoint clearance below that bound, the one that
+came closest to it: its tightest pair (the two bodies, or a body and the obstacle, floor or
+installation space), the keypoint's time and the clearance.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .clearance import NLP_MARGIN_M
+from .clearance import nlp_clearance_m
 
 TOLERANCE_M = 1e-6  # IPOPT's accepted constraint violation is far smaller
 
@@ -24,7 +24,7 @@ def clearance_note(problem, runs) -> str:
     checked or every last iterate keeps the NLP's clearance bound."""
     if not runs or not problem.rowfns.checks_clearance:
         return ""
-    bound = problem.environment.safety_distance_m + NLP_MARGIN_M
+    bound = nlp_clearance_m(problem.environment)
     short, best = 0, None
     for _, x in runs:
         rho, _, kq, _, _ = problem.unpack(np.asarray(x, float))

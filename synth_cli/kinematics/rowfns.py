@@ -22,7 +22,8 @@ from ..bodies import frames_at
 from ..bodies.shapes import ShapeKind
 from . import kernels as codegen
 from . import separation as pl
-from .clearance import ACTIVATION_BAND_M, NLP_MARGIN_M, capsule_ends, clearance_rows, self_rows
+from .clearance import (ACTIVATION_BAND_M, capsule_ends, clearance_rows, nlp_clearance_m,
+                        self_rows)
 from .kernels import kernels
 
 if TYPE_CHECKING:
@@ -162,7 +163,7 @@ class RowFunctions:
             x[nrc:self.nx], (self.m, self.nb)).T)).T.reshape(self.m, 2, -1, 3)
         units = [self.plane_units[j] for j in planes]
         return pl.plane_start(pts[:, 0], pts[:, 1], units, self.bodies.radii,
-                              self.plane_safety).ravel()
+                              nlp_clearance_m(self.environment)).ravel()
 
     @cached_property
     def _capsule_points(self) -> ca.Function:
@@ -187,9 +188,10 @@ class RowFunctions:
             rc, blk, _, _ = self.sx
             w = ca.SX.sym("w", pl.VARIABLES * len(planes))
             units = [self.plane_units[j] for j in planes]
-            radii = pl.plane_radii(units, self.bodies.radii, self.plane_safety)
+            safety = nlp_clearance_m(self.environment)
+            radii = pl.plane_radii(units, self.bodies.radii, safety)
             r = ca.SX.sym("r", radii.size)
-            g = pl.plane_rows(self.ends, units, self.bodies.radii, self.plane_safety, w, r)
+            g = pl.plane_rows(self.ends, units, self.bodies.radii, safety, w, r)
             zw, lam = ca.vertcat(rc, blk, w), ca.SX.sym("lam", g.numel())
             self._plane_fns[planes] = {
                 "g": ca.Function("kp_plane_g", [rc, blk, w, r], [g]),
@@ -198,11 +200,6 @@ class RowFunctions:
                                     [ca.triu(ca.hessian(ca.dot(lam, g), zw)[0])]),
                 "radii": ca.DM(radii)}
         return self._plane_fns[planes]
-
-    @property
-    def plane_safety(self) -> float:
-        """The distance the planes keep beyond the radii: safety distance plus NLP margin."""
-        return self.environment.safety_distance_m + NLP_MARGIN_M
 
     @cached_property
     def _compiled(self) -> dict:

@@ -56,7 +56,8 @@ def _radii(unit, radii, safety: float) -> tuple[float, float]:
 
 def plane_radii(units, radii, safety: float) -> np.ndarray:
     """The radii r' the rows of `units` subtract (`plane_rows`' r): per pair of bodies r_i'
-    and r_k', per body and box r_i' (the box's is 0, a constant of the rows)."""
+    and r_k', per body and box r_i' (the box's is 0, a constant of the rows). safety: the
+    clearance the NLP requires (`clearance.nlp_clearance_m`)."""
     out: list[float] = []
     for unit in units:
         r1, r2 = _radii(unit, radii, safety)

@@ -16,6 +16,9 @@ import numpy as np
 from ..chain import rot_rpy
 
 Vec3 = tuple[float, float, float]
+# the exact check of every sample (loop 2's candidates, the final design) accepts clearances
+# this much below the safety distance: rounding of the distances
+CHECK_TOLERANCE_M = 1e-6
 
 
 class ShapeKind(enum.Enum):
@@ -94,6 +97,13 @@ class Environment:
     @property
     def empty(self) -> bool:
         return not self.obstacles and self.floor_z_m is None and self.space is None
+
+    @property
+    def check_bound_m(self) -> float:
+        """The smallest clearance the exact check of every sample accepts: the safety
+        distance less CHECK_TOLERANCE_M (loop 2's candidates `kinematics.ik.check_trajectory`,
+        the final design `pipeline.bodies.final_bodies`)."""
+        return self.safety_distance_m - CHECK_TOLERANCE_M
 
 
 @dataclass(frozen=True)

@@ -17,8 +17,6 @@ import numpy as np
 
 from ..bodies import RobotBodies, frames_at, radius_budgets
 
-CLEARANCE_TOLERANCE_M = 1e-6
-
 
 def _bodies(task, cand) -> RobotBodies:
     return RobotBodies(cand.chain, task.bodies, task.payload.com_m)
@@ -88,7 +86,6 @@ def final_bodies(task, cand, space, genome) -> dict:
     low = final.minimum()
     sample = final.values.argmin(axis=0) if len(final) else np.zeros(0, dtype=int)
     worst = final.worst()
-    ok = worst is None or worst[2] >= task.environment.safety_distance_m - \
-        CLEARANCE_TOLERANCE_M
+    ok = worst is None or worst[2] >= task.environment.check_bound_m
     return {"bodies": listing, "pairs": [list(p) for p in final.labels], "min_m": low,
             "sample": sample.astype(float), "ok": ok, "worst": worst}

@@ -185,17 +185,28 @@ class RobotBodies:
 
     def _clearances(self, a, b, env, radii, below=None) -> "Clearances":
         r = self.radii if radii is None else np.asarray(radii, float)
-        index = {name: i for i, name in enumerate(self.names)}
         labels = self.pair_labels(env)
-        values = []
-        for body, other in labels:
-            i, k = index[body], index.get(other)
-            d = self.axis_distance(other, a[:, i], b[:, i], env, *(
-                (a[:, k], b[:, k]) if k is not None else ()),
-                exact_below=None if below is None else below + r[i])
-            values.append(d - r[i] - (r[k] if k is not None else 0.0))
+        values = [self.pair_clearance(label, a, b, env, r, below) for label in labels]
         s = a.shape[0]
         return Clearances(tuple(labels), np.array(values).T.reshape(s, len(values)))
+
+    @cached_property
+    def _index(self) -> dict[str, int]:
+        return {name: i for i, name in enumerate(self.names)}
+
+    def pair_clearance(self, label: tuple[str, str], a, b, env: Environment | None,
+                       radii: np.ndarray | None = None, below: float | None = None
+                       ) -> np.ndarray:
+        """The clearance of one checked pair (a `pair_labels` entry) on every sample of the
+        endpoints a, b (S, nb, 3): its axis distance (`axis_distance`) less the radii of its
+        bodies (default `radii`); `below` as in `clearances` (whose column of `label` this
+        is; the sweep's exact values, bodies/sweep.py, are these too)."""
+        r = self.radii if radii is None else radii
+        i, k = self._index[label[0]], self._index.get(label[1])
+        d = self.axis_distance(label[1], a[:, i], b[:, i], env, *(
+            (a[:, k], b[:, k]) if k is not None else ()),
+            exact_below=None if below is None else below + r[i])
+        return d - r[i] - (r[k] if k is not None else 0.0)
 
     def pair_labels(self, env: Environment | None) -> list[tuple[str, str]]:
         """The checked pairs in `clearances` order: (body, other), other a body name,

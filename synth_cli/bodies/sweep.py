@@ -50,14 +50,9 @@ MARGIN_M = 1e-9
 
 def _values(bodies, label, a, b, env, below):
     """The clearances of one pair on every sample, as `RobotBodies.clearances(...,
-    below=below)` computes them (its column of `label`)."""
-    index = {name: i for i, name in enumerate(bodies.names)}
-    r = bodies.radii
-    i, k = index[label[0]], index.get(label[1])
+    below=below)` computes them (its column of `label`: `RobotBodies.pair_clearance`)."""
     with np.errstate(all="ignore"):
-        d = bodies.axis_distance(label[1], a[:, i], b[:, i], env, *(
-            (a[:, k], b[:, k]) if k is not None else ()), exact_below=below + r[i])
-    return d - r[i] - (r[k] if k is not None else 0.0)
+        return bodies.pair_clearance(label, a, b, env, below=below)
 
 
 def _entries(bodies, other, first, second, samples, a, b, env, below):

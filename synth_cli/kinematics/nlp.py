@@ -80,6 +80,16 @@ ROWS_IPOPT: dict = {"ipopt.min_refinement_steps": 0, "ipopt.max_soc": 0}
 # (by 1.5e-4 and 0.44 %) and none better: a warm start then stays near an optimum that a
 # larger mu_init leaves for a better one. The switch: WARM_IPOPT = dict.fromkeys(TaskDoF,
 # WARM_IPOPT_BEFORE) restores the options before.
+# MUMPS' fill-reducing ordering of IPOPT's KKT systems (ICNTL(7), IPOPT's mumps_pivot_order;
+# its default 7 lets MUMPS choose), per task DoF, in every loop-2 solver (cold, rows, warm).
+# 3T3R: METIS (5). The KKT systems of the 6-joint chains (500-1600 variables, rho coupling every
+# keypoint) factor with less fill; factorization is most of an IPOPT iteration there. 3T3R
+# sample of benchmarks/ipopt_options.py, interleaved: 18 % less CPU, 1 % fewer iterations, no
+# best objective worse (docs/performance.md "Issue 15: MUMPS' ordering"). The 4-joint and
+# 3-joint chains gain nothing (their systems are small) and keep MUMPS' choice. The switch:
+# MUMPS_ORDER = dict.fromkeys(TaskDoF, {}) gives the solvers of before.
+MUMPS_ORDER = {TaskDoF.PLANAR: {}, TaskDoF.SCHOENFLIES: {},
+               TaskDoF.GENERAL: {"ipopt.mumps_pivot_order": 5}}
 WARM_IPOPT_BEFORE = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
 WARM_IPOPT = {TaskDoF.PLANAR: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6}),
               TaskDoF.SCHOENFLIES: WARM_IPOPT_BEFORE,
@@ -568,7 +578,7 @@ class Loop2Problem:
                 "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
                 "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g, **COLD_IPOPT,
                 **(ROWS_IPOPT if clear is not None or plane is not None else {}),
-                "ipopt.hessian_approximation": ("exact" if self.exact_hessian
+                **MUMPS_ORDER[self.dof], "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         if self.exact_hessian:
             lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())

@@ -576,9 +576,9 @@ class Loop2Problem:
         opts = {"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol,
                 "ipopt.constr_viol_tol": s.constr_viol_tol, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False, "show_eval_warnings": False,
-                "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g, **COLD_IPOPT,
-                **(ROWS_IPOPT if clear is not None or plane is not None else {}),
-                **MUMPS_ORDER[self.dof], "ipopt.hessian_approximation": ("exact" if self.exact_hessian
+                "calc_lam_p": False, "grad_f": grad_f, "jac_g": jac_g, **MUMPS_ORDER[self.dof],
+                **COLD_IPOPT, **(ROWS_IPOPT if clear is not None or plane is not None else {}),
+                "ipopt.hessian_approximation": ("exact" if self.exact_hessian
                                                 else "limited-memory")}
         if self.exact_hessian:
             lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())

@@ -80,20 +80,22 @@ ROWS_IPOPT: dict = {"ipopt.min_refinement_steps": 0, "ipopt.max_soc": 0}
 # (by 1.5e-4 and 0.44 %) and none better: a warm start then stays near an optimum that a
 # larger mu_init leaves for a better one. The switch: WARM_IPOPT = dict.fromkeys(TaskDoF,
 # WARM_IPOPT_BEFORE) restores the options before.
+WARM_IPOPT_BEFORE = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
+WARM_IPOPT = {TaskDoF.PLANAR: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6}),
+              TaskDoF.SCHOENFLIES: WARM_IPOPT_BEFORE,
+              TaskDoF.GENERAL: WARM_IPOPT_BEFORE}
 # MUMPS' fill-reducing ordering of IPOPT's KKT systems (ICNTL(7), IPOPT's mumps_pivot_order;
 # its default 7 lets MUMPS choose), per task DoF, in every loop-2 solver (cold, rows, warm).
 # 3T3R: METIS (5). The KKT systems of the 6-joint chains (500-1600 variables, rho coupling every
 # keypoint) factor with less fill; factorization is most of an IPOPT iteration there. 3T3R
 # sample of benchmarks/ipopt_options.py, interleaved: 18 % less CPU, 1 % fewer iterations, no
-# best objective worse (docs/performance.md "Issue 15: MUMPS' ordering"). The 4-joint and
-# 3-joint chains gain nothing (their systems are small) and keep MUMPS' choice. The switch:
-# MUMPS_ORDER = dict.fromkeys(TaskDoF, {}) gives the solvers of before.
+# best objective worse; whole 3T3R rerun: 323/323 statuses, 11 of 129 objectives moved by more
+# than 1e-6 (7 worse, 4 better; S6RRRRRR9 from first to fifth), docs/performance.md "Issue 15:
+# MUMPS' ordering". The 4-joint chains gain nothing measurable (scara_cell samples) and 2T1R
+# was not measured: both keep MUMPS' choice. The switch: MUMPS_ORDER = dict.fromkeys(TaskDoF,
+# {}) gives the solvers of before.
 MUMPS_ORDER = {TaskDoF.PLANAR: {}, TaskDoF.SCHOENFLIES: {},
                TaskDoF.GENERAL: {"ipopt.mumps_pivot_order": 5}}
-WARM_IPOPT_BEFORE = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
-WARM_IPOPT = {TaskDoF.PLANAR: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6}),
-              TaskDoF.SCHOENFLIES: WARM_IPOPT_BEFORE,
-              TaskDoF.GENERAL: WARM_IPOPT_BEFORE}
 
 
 def mu_bound(kappa: float, n: int) -> float:

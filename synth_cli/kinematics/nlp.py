@@ -91,9 +91,9 @@ WARM_IPOPT = {TaskDoF.PLANAR: dict(WARM_IPOPT_BEFORE, **{"ipopt.mu_init": 1e-6})
 # sample of benchmarks/ipopt_options.py, interleaved: 18 % less CPU, 1 % fewer iterations, no
 # best objective worse; whole 3T3R rerun: 323/323 statuses, 11 of 129 objectives moved by more
 # than 1e-6 (7 worse, 4 better; S6RRRRRR9 from first to fifth), docs/performance.md "Issue 15:
-# MUMPS' ordering". The 4-joint chains gain nothing measurable (scara_cell samples) and 2T1R
-# was not measured: both keep MUMPS' choice. The switch: MUMPS_ORDER = dict.fromkeys(TaskDoF,
-# {}) gives the solvers of before.
+# MUMPS' ordering". The 4-joint and 3-joint chains gain nothing measurable (scara_cell samples;
+# all 10 planar structures, three repeats: within 2 %) and keep MUMPS' choice. The switch:
+# MUMPS_ORDER = dict.fromkeys(TaskDoF, {}) gives the solvers of before.
 MUMPS_ORDER = {TaskDoF.PLANAR: {}, TaskDoF.SCHOENFLIES: {},
                TaskDoF.GENERAL: {"ipopt.mumps_pivot_order": 5}}
 

@@ -7,8 +7,7 @@ signals during a solve and turns the exception raised there into a warning
 the main process, the run went on to the end after a SIGTERM (the handler raises only once),
 and the first Ctrl-C was lost in the same way. So the handler also records the signal here,
 and the places after an IPOPT solve and after each inline job call `check`, which raises it
-again. This module sits at the bottom of the
-package: kinematics and the pipeline both use it.
+again. This module sits at the bottom of the package: kinematics and the pipeline both use it.
 """
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+import signal
 import sys
 from pathlib import Path
 
@@ -21,3 +22,13 @@ def example_results(tmp_path_factory):
             cache[name] = run_example(name, base / name, structures)
         return cache[name]
     return get
+
+
+@pytest.fixture
+def default_sigint():
+    """Python's own SIGINT handler, as in a run started at a terminal (a test run started as
+    a shell's background job inherits SIGINT ignored, and spawned workers start with their
+    parent's disposition); the old one back afterwards."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)

@@ -58,16 +58,7 @@ def test_forked_workers_inherit_the_warm_up_and_not_the_stop_handlers(tmp_path, 
     assert not multiprocessing.active_children()
 
 
-@pytest.fixture
-def terminal_sigint():
-    """SIGINT with Python's default handler, as at a terminal: a spawned worker starts with its
-    parent's disposition, and a pytest started as a background job has SIGINT ignored."""
-    old = signal.signal(signal.SIGINT, signal.default_int_handler)
-    yield
-    signal.signal(signal.SIGINT, old)
-
-
-def test_spawned_workers_import_for_themselves(tmp_path, monkeypatch, terminal_sigint):
+def test_spawned_workers_import_for_themselves(tmp_path, monkeypatch, default_sigint):
     out, imported, ex = _states("spawn", tmp_path, monkeypatch)
     workers = {s["pid"] for s in out.values()}
     assert ex.methods == ["spawn"] and jobs.WARMED == []  # no warm-up in the parent

@@ -1,7 +1,7 @@
 """`nlp.MUMPS_ORDER`: MUMPS' fill-reducing ordering (IPOPT's mumps_pivot_order) per task DoF.
 3T3R's solvers get METIS, the others MUMPS' own choice; IPOPT receives the option (an invalid
-value makes it refuse to build the solver), and a 3T3R multistart reaches the same optima with it as with
-MUMPS' choice."""
+value makes it refuse to build the solver), and a 3T3R multistart reaches the same optima with
+it as with MUMPS' choice."""
 
 from __future__ import annotations
 

@@ -47,15 +47,6 @@ def _signal_after(delay: float, signum: int = signal.SIGTERM) -> threading.Timer
     return timer
 
 
-@pytest.fixture
-def default_sigint():
-    """Python's own SIGINT handler, as in a run started at a terminal (a test run started as
-    a shell's background job inherits SIGINT ignored); the old one back afterwards."""
-    old = signal.signal(signal.SIGINT, signal.default_int_handler)
-    yield
-    signal.signal(signal.SIGINT, old)
-
-
 STOPS = [signal.SIGTERM, signal.SIGINT]
 
 

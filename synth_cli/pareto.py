@@ -16,6 +16,12 @@ def nondominated(F) -> np.ndarray:
     """Mask of the rows of F (P x k, minimized) that no other row dominates (<= in every
     objective and < in one). Equal rows do not dominate each other: both are kept."""
     F = np.asarray(F, dtype=float)
+    if F.ndim == 2 and F.shape[1] == 1 and len(F):
+        # one objective: a row is dominated exactly when another is smaller (NaN rows
+        # neither dominate nor are dominated); the loop's mask without the loop
+        f = F[:, 0]
+        real = f[~np.isnan(f)]
+        return ~(f > real.min()) if real.size else np.ones(len(F), dtype=bool)
     keep = np.ones(len(F), dtype=bool)
     for i in range(len(F)):
         dominated = np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1)

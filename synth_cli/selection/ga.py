@@ -56,12 +56,47 @@ def _mutate(X, upper, rate, rng):
     return np.where(hit, np.where(step, walk, reset), X)
 
 
+def _offspring_numpy(X, upper, rate, crossover_rate, rng):
+    """One generation's kids of the ranked population X: binary tournaments (the lower index
+    wins), mates by a permutation, uniform crossover, `_mutate`."""
+    population = X.shape[0]
+    a, b = rng.integers(0, population, size=(2, population))
+    parents = X[np.minimum(a, b)]                   # ranked population: lower index wins
+    mates = parents[rng.permutation(population)]
+    cross = (rng.random(population) < crossover_rate)[:, None] & \
+        (rng.random(X.shape) < 0.5)
+    return _mutate(np.where(cross, mates, parents), upper, rate, rng)
+
+
+def _duplicates_numpy(seen, kids):
+    """Which kids are in `seen` (the population's `_keys`) or equal an earlier kid."""
+    batch = set()
+    # in the population or an earlier kid (a kid in the population need not join the
+    # batch: its later copies are in the population too)
+    return np.array([k in seen or k in batch or batch.add(k) for k in _keys(kids)],
+                    dtype=bool)
+
+
+def _remutate_numpy(kids, dup, upper, rate, rng):
+    """The duplicate kids (mask dup) mutated again, then one forced gene each reset."""
+    n_genes = upper.size
+    kids[dup] = _mutate(kids[dup], upper, rate, rng)
+    forced = rng.integers(0, n_genes, size=int(dup.sum()))
+    rows = np.flatnonzero(dup)
+    kids[rows, forced] = rng.integers(0, upper[forced])
+
+
 def run_ga(evaluate: Callable, upper, rng: np.random.Generator, *, population: int = 100,
            generations: int = 100, stall_generations: int = 25, crossover_rate: float = 0.9,
            mutation_rate: float | None = None, initial=None,
-           callback: Callable[[GAProgress], None] | None = None) -> GAResult:
-    """evaluate(X) -> (f (P,), cv (P,)), X integer (P, n_genes) with 0 <= X < upper."""
+           callback: Callable[[GAProgress], None] | None = None,
+           compiled: bool = True) -> GAResult:
+    """evaluate(X) -> (f (P,), cv (P,)), X integer (P, n_genes) with 0 <= X < upper.
+    compiled: the draws and offspring in C where available (`gadraws`: the same numbers)."""
+    from .gadraws import Draws
+
     upper = np.asarray(upper, dtype=np.int64)
+    draws = Draws.available(rng, upper) if compiled else None
     free = upper > 1
     n_genes = upper.size
     rate = mutation_rate if mutation_rate is not None else 1.0 / max(1, int(free.sum()))
@@ -75,25 +110,20 @@ def run_ga(evaluate: Callable, upper, rng: np.random.Generator, *, population: i
     X, f, cv = X[order], f[order], cv[order]
     history, best, stall, gen = [], (cv[0], f[0]), 0, 0
     for gen in range(1, generations + 1):
-        a, b = rng.integers(0, population, size=(2, population))
-        parents = X[np.minimum(a, b)]                   # ranked population: lower index wins
-        mates = parents[rng.permutation(population)]
-        cross = (rng.random(population) < crossover_rate)[:, None] & \
-            (rng.random(X.shape) < 0.5)
-        kids = _mutate(np.where(cross, mates, parents), upper, rate, rng)
-        seen = set(_keys(X))
+        if draws is not None:
+            kids = draws.offspring(X, rate, crossover_rate)
+        else:
+            kids = _offspring_numpy(X, upper, rate, crossover_rate, rng)
+        seen = set(_keys(X)) if draws is None else None
         for _ in range(5):                              # re-mutate duplicates
-            batch = set()
-            # in the population or an earlier kid (a kid in the population need not join
-            # the batch: its later copies are in the population too)
-            dup = np.array([k in seen or k in batch or batch.add(k) for k in _keys(kids)],
-                           dtype=bool)
+            dup = _duplicates_numpy(seen, kids) if draws is None else \
+                draws.duplicates(X, kids)
             if not dup.any():
                 break
-            kids[dup] = _mutate(kids[dup], upper, max(rate, 1.0 / n_genes), rng)
-            forced = rng.integers(0, n_genes, size=int(dup.sum()))
-            rows = np.flatnonzero(dup)
-            kids[rows, forced] = rng.integers(0, upper[forced])
+            if draws is not None:
+                draws.remutate(kids, dup, max(rate, 1.0 / n_genes))
+            else:
+                _remutate_numpy(kids, dup, upper, max(rate, 1.0 / n_genes), rng)
         fk, cvk = evaluate(kids)
         n_eval += population
         X = np.vstack([X, kids])

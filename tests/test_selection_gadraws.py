@@ -1,5 +1,6 @@
 """The GA's compiled draws (selection/gadraws.py) against the numpy calls they replace: the
-same numbers and the generator left in the same state, so the GA takes the same path."""
+same numbers and the generator left in the same state, so the GA takes the same path; and
+`pareto.nondominated`'s one-objective shortcut against its loop."""
 
 from __future__ import annotations
 
@@ -88,3 +89,28 @@ def test_ga_path_is_the_same_compiled_or_not(seed):
                                                            b.history)
     np.testing.assert_array_equal(a.X, b.X)
     assert sa == sb
+
+
+def _nondominated_loop(F):
+    """pareto.nondominated as first written (the loop over the rows, any number of objectives)."""
+    F = np.asarray(F, dtype=float)
+    keep = np.ones(len(F), dtype=bool)
+    for i in range(len(F)):
+        dominated = np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1)
+        keep[i] = not dominated.any()
+    return keep
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_one_objective_front_equals_the_loop(seed):
+    from synth_cli.pareto import nondominated
+
+    rs = np.random.default_rng(seed)
+    for _ in range(50):
+        n = int(rs.integers(1, 40))
+        F = rs.integers(0, 5, size=(n, 1)).astype(float)      # ties
+        for value, share in ((np.nan, 0.2), (np.inf, 0.1), (-np.inf, 0.05)):
+            F[rs.random(n) < share] = value
+        if rs.random() < 0.1:
+            F[:] = np.nan
+        np.testing.assert_array_equal(nondominated(F), _nondominated_loop(F))

@@ -156,11 +156,19 @@ class PopulationEvaluator:
 
     shared: an evaluator of the same stack and design space with the same stress and
     objectives settings (the same problem in another dtype, `select._retyped`): its float64
-    precomputation is reused instead of being derived again (the same arrays)."""
+    precomputation is reused instead of being derived again (the same arrays).
+
+    memo: the compiled passes remember their results per joint and per tube by their exact
+    float32 inputs (`memo.py`) and compute only designs whose inputs are new: the same
+    values; for the GA (`select_drivetrain`), whose designs share most of their genes (in the
+    SCARA example about 55 % of the passes' work repeats an earlier input). Not with
+    threads > 1 (the tables are not locked)."""
 
     def __init__(self, stack, space: DesignSpace, settings: SelectionSettings,
-                 radius_limits=None, shared: "PopulationEvaluator | None" = None):
+                 radius_limits=None, shared: "PopulationEvaluator | None" = None,
+                 memo: bool = False):
         self.space, self.settings = space, settings
+        self.memo = memo and settings.threads == 1
         self.radius_limits = radius_limits  # selection/clearance.py, None: no such rows
         self.stress = settings.stress and bool(space.tube_links)
         if self.stress and stack.phi_wrench is None:
@@ -251,10 +259,22 @@ class PopulationEvaluator:
         return (TorqueRows(self.m, self.qdd_s, self.w_s, n_mov, n_rest),
                 [StressRows(comp) for comp in self.wrench])
 
-    def _torque_compiled(self, lib, c, jr):
+    @cached_property
+    def _memos(self):
+        """The compiled passes' memos: the joints' (`kernel.TorqueMemo`), one per tube."""
+        from .memo import Memo, TorqueMemo, memo_kernel
+        torque, stress = self._compiled_rows
+        return memo_kernel(), TorqueMemo(torque), [Memo(3 * r.cols.size, 1) for r in stress]
+
+    def _torque_compiled(self, lib, c, jr, memo):
         from .kernel import torque_pass
-        tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(  # c, jr rounded to float32 there
-            lib, self._compiled_rows[0], c, jr, self.need_energy)
+        if memo is not None:
+            from .memo import torque_pass_memo
+            tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass_memo(
+                memo[0], self._compiled_rows[0], memo[1], c, jr, self.need_energy)
+        else:
+            tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(  # c, jr rounded to float32 there
+                lib, self._compiled_rows[0], c, jr, self.need_energy)
         return (np.maximum(tmax, -tmin), np.maximum(mx, 0), np.maximum(-mn, 0),
                 ss_pos.astype(np.float64), pos_w)
 
@@ -281,8 +301,11 @@ class PopulationEvaluator:
         r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
         lib = self._kernel() if p > 1 else None  # one design: numpy's matrix-vector sums
         stress_rows = self._compiled_rows[1] if lib is not None else None
+        memo = self._memos if lib is not None and self.memo else None
+        if memo is not None and memo[0] is None:
+            memo = None
         if lib is not None:
-            out_peak, mx, mn, ss_pos, pos_w = self._torque_compiled(lib, c, jr)
+            out_peak, mx, mn, ss_pos, pos_w = self._torque_compiled(lib, c, jr, memo)
             acc = None
         else:
             out_peak, mx, mn, ss_pos, pos_w, acc = self._torque_numpy(X, c, tubes, jr)
@@ -311,6 +334,10 @@ class PopulationEvaluator:
             for t, comp in enumerate(self.wrench):
                 if lib is None:
                     vm[t] = _von_mises_peak(comp, c, area[t], w_bend[t], self.dtype)
+                elif memo is not None:
+                    from .memo import stress_peaks_memo
+                    vm[t] = np.sqrt(stress_peaks_memo(memo[0], stress_rows[t], memo[2][t], c,
+                                                      area[t], w_bend[t]).astype(np.float64))
                 else:  # _von_mises_peak's compiled chain, only c's rows the tube uses scaled
                     from .kernel import stress_peaks
                     vm[t] = np.sqrt(stress_peaks(lib, stress_rows[t], c, area[t],

@@ -93,10 +93,11 @@ class DesignProblem:
 
 
 def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | None = None,
-                   extra_delta=None, budgets=None, radii=None) -> DesignProblem:
+                   extra_delta=None, budgets=None, radii=None, memo=False) -> DesignProblem:
     """The design space and population evaluator of one candidate; `budgets` (the
     candidate's `bodies.radius_budgets`, with the nominal `radii` by body name) add the
-    clearance rows of selection/clearance.py (tubes and, with drive bodies, housings)."""
+    clearance rows of selection/clearance.py (tubes and, with drive bodies, housings);
+    memo: the evaluator remembers its compiled passes' results (`PopulationEvaluator`)."""
     settings = settings or SelectionSettings()
     payload = _payload(payload)
     geometry = link_geometry(stack.chain, stack.rho)
@@ -105,7 +106,8 @@ def design_problem(stack, catalogs, payload=None, settings: SelectionSettings | 
     limits = radius_limits(budgets, radii, space.tube_links, space.n,
                            [space.housing_lengths(j) for j in range(space.n)]) \
         if budgets else None
-    return DesignProblem(space, PopulationEvaluator(stack, space, settings, limits), settings)
+    return DesignProblem(space, PopulationEvaluator(stack, space, settings, limits, memo=memo),
+                         settings)
 
 
 def _retyped(problem: DesignProblem, stack, dtype: str) -> DesignProblem:
@@ -136,7 +138,7 @@ def select_drivetrain(stack, catalogs, payload, rng: np.random.Generator,
     start = time.perf_counter()
     # the GA evaluates in settings.ga_dtype; what is reported is evaluated again in float64
     problem = design_problem(stack, catalogs, payload, replace(settings, dtype=settings.ga_dtype),
-                             extra_delta, budgets, radii)
+                             extra_delta, budgets, radii, memo=True)
     check = problem if settings.ga_dtype == "float64" else _retyped(problem, stack, "float64")
     upper = problem.space.upper
     if initial is not None and np.shape(initial)[-1] != np.size(upper):

@@ -56,8 +56,8 @@ def test_remembered_passes_equal_the_passes(cat, seed):
         hit = rng.random(X.shape) < 0.15
         X[hit] = rng.integers(0, plain.space.upper, size=X.shape)[hit]
         _assert_same(plain.evaluate(X), memo.evaluate(X))
-    _, torque, stress = memo.evaluate._memos
-    counts = [m.struct.count for m in torque.memos] + [m.struct.count for m in stress]
+    gb = memo.evaluate._ga_block
+    counts = [m.struct.count for m in gb.torque.memos + gb.stress.memos]
     # new keys only (fewer than the designs seen); past the first table size of 256
     assert max(counts) > 256 and min(counts) < 360
 
@@ -69,7 +69,7 @@ def test_emptied_tables_still_give_the_same_values(cat, monkeypatch):
         X = rng.integers(0, plain.space.upper, size=(100, plain.space.n_genes))
         X[50:] = X[:50]                              # repeats inside one block
         _assert_same(plain.evaluate(X), memo.evaluate(X))
-        assert max(m.struct.count for m in memo.evaluate._memos[1].memos) <= 150
+        assert max(m.struct.count for m in memo.evaluate._ga_block.torque.memos) <= 150
 
 
 def test_the_ga_remembers_and_takes_the_same_path(cat, monkeypatch):

@@ -20,6 +20,7 @@ the accuracy model and machines without a C compiler).
 
 from __future__ import annotations
 
+import ctypes
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -260,21 +261,20 @@ class PopulationEvaluator:
                 [StressRows(comp) for comp in self.wrench])
 
     @cached_property
-    def _memos(self):
-        """The compiled passes' memos: the joints' (`kernel.TorqueMemo`), one per tube."""
-        from .memo import Memo, TorqueMemo, memo_kernel
+    def _ga_block(self):
+        """The remembered passes' tables and work arrays (`memo.GABlock`), or None without
+        their library."""
+        from .memo import GABlock, memo_kernel
+        lib = memo_kernel()
+        if lib is None:
+            return None
         torque, stress = self._compiled_rows
-        return memo_kernel(), TorqueMemo(torque), [Memo(3 * r.cols.size, 1) for r in stress]
+        return GABlock(lib, torque, stress, self.q2, self.qd_max, self._grams)
 
-    def _torque_compiled(self, lib, c, jr, memo):
+    def _torque_compiled(self, lib, c, jr):
         from .kernel import torque_pass
-        if memo is not None:
-            from .memo import torque_pass_memo
-            tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass_memo(
-                memo[0], self._compiled_rows[0], memo[1], c, jr, self.need_energy)
-        else:
-            tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(  # c, jr rounded to float32 there
-                lib, self._compiled_rows[0], c, jr, self.need_energy)
+        tmax, tmin, mx, mn, ss_pos, pos_w = torque_pass(  # c, jr rounded to float32 there
+            lib, self._compiled_rows[0], c, jr, self.need_energy)
         return (np.maximum(tmax, -tmin), np.maximum(mx, 0), np.maximum(-mn, 0),
                 ss_pos.astype(np.float64), pos_w)
 
@@ -293,19 +293,65 @@ class PopulationEvaluator:
         pos_w = np.einsum("jtp,jt->jp", pos, self.w_s) if self.need_energy else None
         return out_peak, mx, mn, ss_pos, pos_w, acc
 
+    def _block_remembered(self, X, lib, gb):
+        """`_block` of the compiled path in one call of `memo.loop3_ga_block` (the
+        remembered passes and the constraint rows; the same values): only the gathers, the
+        quadratic forms and h c are computed here."""
+        sp, n, p = self.space, self.space.n, X.shape[0]
+        mt, tt = sp.drive_tables(X)
+        drives, tubes = sp.drive_properties(X, (mt, tt)), sp.tube_properties(X)
+        c = sp.quantities_and_one(X, drives, tubes)
+        jr = drives["j_reflected"]
+        arrays, addr = gb.work(p, c.shape[0])
+        arrays["c32"][...] = c                                  # astype's rounding
+        arrays["jr32"][...] = jr
+        c_addr = c.ctypes.data
+        if _quadratic_path(c.shape, self.gram_out.shape) == ONE_CONTRACTION:
+            lib.loop3_quadratic(gb.grams.shape[0], c.shape[0], p, c_addr, gb.fixed[2],
+                                addr["forms"])                  # kernel.quadratic_forms
+        else:
+            arrays["forms"][...] = np.concatenate(
+                [_quadratic_form(c, g) for g in (self.gram_out, self.gram[0], self.gram[1])])
+        hc = arrays["hc"]
+        np.matmul(self.h[0], c, out=hc[0])
+        np.matmul(self.h[1], c, out=hc[1])
+        n_tubes = gb.n_tubes if self.stress else 0
+        lim = self.radius_limits
+        width = 6 * n + n_tubes + (len(lim.names) if lim is not None else 0)
+        g = np.empty((p, width))
+        gb.torque.reserve(gb.lib, p)
+        gb.stress.reserve(gb.lib, p)
+        rows = gb.rows
+        area = np.ascontiguousarray(tubes["area"], dtype=np.float64)
+        w_bend = np.ascontiguousarray(tubes["w_bend"], dtype=np.float64)
+        gb.lib.loop3_ga_block(
+            n, p, float(self.n_samples), *rows.ptrs, rows.qdd_ptr,
+            rows.w_ptr if self.need_energy else None, addr["c32"], addr["jr32"], addr["tp"],
+            gb.buf_ptr, gb.torque.address, addr["ints"], addr["fwork"], addr["forms"],
+            addr["hc"], gb.fixed[0], jr.ctypes.data, mt.ctypes.data, tt.ctypes.data,
+            gb.fixed[1], g.ctypes.data, width, n_tubes, ctypes.addressof(gb.tubes),
+            gb.stress.address, c_addr, area.ctypes.data, w_bend.ctypes.data,
+            sp.yield_pa / self.settings.safety_factor, addr["sbest"])
+        energy = None
+        if self.need_energy:
+            energy = (arrays["tp"][5].astype(np.float64) / drives["eta"]).sum(0)
+        if lim is not None:
+            g[:, 6 * n + n_tubes:] = lim.constraints(tubes["R"], sp.housings(X) if lim.drives
+                                                     else None)
+        return sp.total_mass(X, drives, tubes), energy, g, None
+
     def _block(self, X):
         sp, n_t = self.space, self.n_samples
         n, p = sp.n, X.shape[0]
+        lib = self._kernel() if p > 1 else None  # one design: numpy's matrix-vector sums
+        if lib is not None and self.memo and self._ga_block is not None:
+            return self._block_remembered(X, lib, self._ga_block)
         drives, tubes = sp.drive_properties(X), sp.tube_properties(X)
         c = sp.quantities_and_one(X, drives, tubes)
         r, eta, jr = drives["ratio"], drives["eta"], drives["j_reflected"]
-        lib = self._kernel() if p > 1 else None  # one design: numpy's matrix-vector sums
         stress_rows = self._compiled_rows[1] if lib is not None else None
-        memo = self._memos if lib is not None and self.memo else None
-        if memo is not None and memo[0] is None:
-            memo = None
         if lib is not None:
-            out_peak, mx, mn, ss_pos, pos_w = self._torque_compiled(lib, c, jr, memo)
+            out_peak, mx, mn, ss_pos, pos_w = self._torque_compiled(lib, c, jr)
             acc = None
         else:
             out_peak, mx, mn, ss_pos, pos_w, acc = self._torque_numpy(X, c, tubes, jr)
@@ -334,10 +380,6 @@ class PopulationEvaluator:
             for t, comp in enumerate(self.wrench):
                 if lib is None:
                     vm[t] = _von_mises_peak(comp, c, area[t], w_bend[t], self.dtype)
-                elif memo is not None:
-                    from .memo import stress_peaks_memo
-                    vm[t] = np.sqrt(stress_peaks_memo(memo[0], stress_rows[t], memo[2][t], c,
-                                                      area[t], w_bend[t]).astype(np.float64))
                 else:  # _von_mises_peak's compiled chain, only c's rows the tube uses scaled
                     from .kernel import stress_peaks
                     vm[t] = np.sqrt(stress_peaks(lib, stress_rows[t], c, area[t],

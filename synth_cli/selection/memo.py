@@ -155,6 +155,66 @@ void loop3_stress_memo(long long k, long long p, long long nc, const long long* 
   }
   for (long long e = 0; e < p; ++e) best[e] = mm->vals[idx[e]];
 }
+
+/* numpy's maximum: a NaN wins, else the larger, the second when equal */
+static inline float max_f(float a, float b) { return isnan(a) ? a : isnan(b) ? b : a > b ? a : b; }
+static inline double max_d(double a, double b) { return isnan(a) ? a : isnan(b) ? b : a > b ? a : b; }
+
+typedef struct {  /* one tube's stress rows (kernel.StressRows) */
+  long long k, nc;
+  const long long *cols, *ident;
+  const float *comp;
+} tube_t;
+
+/* One GA block in one call: loop3_torque_memo, the drive constraints of evaluate._block from
+   its results (the numpy expressions operation by operation, float64), each tube's
+   loop3_stress_memo and its row sqrt(peak) / limit - 1. tp (6, n, p) the torque results;
+   forms (3 n, p): c^T G c for gram_out, gram[0], gram[1]; hc (2, n, p): h[a] c; q2 (2, n);
+   jr (n, p) float64 and jr32 its float32 copy, c64 (rows, p) and c32; mt (7, n, p), tt (9,
+   n, p): space.drive_tables; g (p, width): columns 6 j .. 6 j + 5 per joint, then the tubes. */
+void loop3_ga_block(long long n, long long p, double n_t, const long long* nmov,
+                    const long long* nrest, const long long* ncol, const long long* cols,
+                    const float* m, const float* qdd, const float* w, const float* c32,
+                    const float* jr32, float* tp, float* buf, memo_t* tmemos,
+                    long long* ints, float* fwork, const double* forms, const double* hc,
+                    const double* q2, const double* jr, const double* mt, const double* tt,
+                    const double* qd_max, double* g, long long width, long long nt,
+                    const tube_t* tubes, memo_t* smemos, const double* c64,
+                    const double* area, const double* w_bend, double limit, float* sbest) {
+  const long long np_ = n * p;
+  loop3_torque_memo(n, p, nmov, nrest, ncol, cols, m, c32, qdd, w, jr32, tp, buf, tmemos,
+                    ints, ints + p, ints + 2 * p, ints + 3 * p, fwork);
+  for (long long j = 0; j < n; ++j)
+    for (long long e = 0; e < p; ++e) {
+      const long long i = j * p + e;
+      const float out_peak = max_f(tp[i], -tp[np_ + i]);
+      const float mx = max_f(tp[2 * np_ + i], 0.0f), mn = max_f(-tp[3 * np_ + i], 0.0f);
+      const double ss_pos = (double)tp[4 * np_ + i];
+      const double jv = jr[i], two_jr = 2 * jv, jr2 = jv * jv;
+      const double ss_rest = (forms[2 * np_ + i] + two_jr * hc[np_ + i]) + jr2 * q2[n + j];
+      const double ss_mov = (forms[np_ + i] + two_jr * hc[i]) + jr2 * q2[j];
+      const double ss_neg = max_d(ss_mov - (ss_pos - ss_rest), 0.0);
+      const double r = tt[i], eta = tt[np_ + i];
+      const double f_mot = 1 / (r * eta), f_gen = eta / r;
+      const double peak = max_d(f_mot * (double)mx, f_gen * (double)mn);
+      const double rms = sqrt((f_mot * f_mot * ss_pos + f_gen * f_gen * ss_neg) / n_t);
+      const double speed = r * qd_max[j];
+      double* gr = g + e * width + 6 * j;
+      gr[0] = peak / mt[4 * np_ + i] - 1;
+      gr[1] = rms / mt[5 * np_ + i] - 1;
+      gr[2] = speed / mt[6 * np_ + i] - 1;
+      gr[3] = speed / tt[6 * np_ + i] - 1;
+      gr[4] = (double)out_peak / tt[7 * np_ + i] - 1;
+      gr[5] = sqrt(forms[i] / n_t) / tt[8 * np_ + i] - 1;
+    }
+  for (long long t = 0; t < nt; ++t) {
+    const tube_t* tb = tubes + t;
+    loop3_stress_memo(tb->k, p, tb->nc, tb->cols, tb->ident, tb->comp, c64, area + t * p,
+                      w_bend + t * p, sbest, smemos + t, ints, ints + p, ints + 2 * p, fwork);
+    for (long long e = 0; e < p; ++e)
+      g[e * width + 6 * n + t] = sqrt((double)sbest[e]) / limit - 1;
+  }
+}
 """
 _P = ctypes.c_void_p
 _LL = ctypes.c_longlong
@@ -175,6 +235,9 @@ def memo_kernel():
     lib.loop3_torque_memo.argtypes = [_LL] * 2 + [_P] * 17
     lib.loop3_stress_memo.restype = None
     lib.loop3_stress_memo.argtypes = [_LL] * 3 + [_P] * 12
+    lib.loop3_ga_block.restype = None
+    lib.loop3_ga_block.argtypes = ([_LL, _LL, ctypes.c_double] + [_P] * 22 + [_LL, _LL]
+                                   + [_P] * 5 + [ctypes.c_double, _P])
     return lib
 
 
@@ -188,11 +251,13 @@ MEMO_ENTRIES = 1 << 14  # designs remembered per joint or tube (then it starts a
 
 class Memo:
     """The remembered results of one joint's (or tube's) pass by their exact float32 inputs:
-    the arrays the C table (`memo_t`) points into, grown as designs arrive, emptied when
-    MEMO_ENTRIES would be exceeded (a GA of the default settings evaluates about 10 000)."""
+    the arrays the C table (`memo_t`, `struct`: this object's or an element of a ctypes
+    array) points into, grown as designs arrive, emptied when MEMO_ENTRIES would be exceeded
+    (a GA of the default settings evaluates about 10 000 designs)."""
 
-    def __init__(self, kw: int, nv: int, cap: int = 256):
-        self.struct = _MemoStruct(kw, nv, 0, 0, 0, None, None, None)
+    def __init__(self, kw: int, nv: int, cap: int = 256, struct=None):
+        self.struct = _MemoStruct() if struct is None else struct
+        self.struct.kw, self.struct.nv = kw, nv
         self._alloc(cap, keep=False)
 
     def _alloc(self, cap, keep):
@@ -223,22 +288,81 @@ class Memo:
         lib.loop3_memo_rehash(ctypes.byref(st))
 
 
-class TorqueMemo:
-    """One `Memo` per joint of a `TorqueRows` (keys: the joint's used columns of c and jr)."""
+class MemoArray:
+    """`Memo`s whose tables sit side by side in one ctypes array (`address`): one per joint
+    (keys: its used columns of c and jr, 6 values) or per tube (keys: the 3 nc scaled
+    columns, 1 value)."""
+
+    def __init__(self, widths, nv):
+        self.array = (_MemoStruct * max(1, len(widths)))()
+        self.memos = [Memo(int(kw), nv, struct=self.array[j]) for j, kw in enumerate(widths)]
+        self.address = ctypes.addressof(self.array)
+
+    def reserve(self, lib, p):
+        for mm in self.memos:
+            st = mm.struct
+            if st.count + p > st.cap or st.count + p > MEMO_ENTRIES:
+                mm.reserve(lib, p)
+
+
+class TorqueMemo(MemoArray):
+    """One `Memo` per joint of a `TorqueRows`."""
 
     def __init__(self, rows: "TorqueRows"):
-        self.memos = [Memo(int(nc) + 1, 6) for nc in rows.n_col]
-        self.array = (_MemoStruct * len(self.memos))()
+        super().__init__([int(nc) + 1 for nc in rows.n_col], 6)
         self.max_col = int(rows.n_col.max()) if len(self.memos) else 0
 
     def sync(self, lib, p):
-        for j, mm in enumerate(self.memos):
-            mm.reserve(lib, p)
-            self.array[j] = mm.struct
+        self.reserve(lib, p)
 
     def store(self):
-        for j, mm in enumerate(self.memos):
-            mm.struct.count = self.array[j].count
+        pass
+
+
+class _TubeStruct(ctypes.Structure):
+    _fields_ = [("k", _LL), ("nc", _LL), ("cols", _P), ("ident", _P), ("comp", _P)]
+
+
+class GABlock:
+    """Everything `loop3_ga_block` reads besides a block's own arrays, built once per
+    evaluator: the torque rows and memos, the tubes' rows and memos, and work arrays per block
+    size (their addresses taken once; `.ctypes.data` costs microseconds)."""
+
+    def __init__(self, lib, rows: TorqueRows, stress: list, q2, qd_max, grams):
+        self.lib, self.rows = lib, rows
+        self.torque = TorqueMemo(rows)
+        self.stress = MemoArray([3 * r.cols.size for r in stress], 1)
+        self.tubes = (_TubeStruct * max(1, len(stress)))()
+        for t, r in enumerate(stress):
+            self.tubes[t] = _TubeStruct(r.n_samples, r.cols.size, r.cols.ctypes.data,
+                                        r.local_ptr, r.comp_ptr)
+        self.n_tubes = len(stress)
+        self._keep = (q2, qd_max, grams, stress)
+        self.q2 = np.ascontiguousarray(q2, dtype=np.float64)
+        self.qd_max = np.ascontiguousarray(qd_max, dtype=np.float64)
+        self.grams = np.ascontiguousarray(grams, dtype=np.float64)
+        self.fixed = tuple(_ptr(a) for a in (self.q2, self.qd_max, self.grams))
+        max_nc = max([self.torque.max_col] + [r.cols.size for r in stress])
+        self.n_fwork = max(max_nc + 1 + max_nc * W + 7 * W, 3 * max_nc * (W + 1) + 5 * W)
+        self.buf = np.empty(max(1, rows.buf_rows) * W, dtype=np.float32)
+        self.buf_ptr = self.buf.ctypes.data
+        self._work = {}
+
+    def work(self, p, n_c):
+        """(arrays, addresses) of the work arrays for blocks of p designs."""
+        w = self._work.get(p)
+        if w is None:
+            n = self.rows.n
+            arrays = dict(tp=np.empty((6, n, p), dtype=np.float32),
+                          ints=np.empty(4 * p + self.n_fwork, dtype=np.int64),
+                          fwork=np.empty(self.n_fwork, dtype=np.float32),
+                          c32=np.empty((n_c, p), dtype=np.float32),
+                          jr32=np.empty((n, p), dtype=np.float32),
+                          forms=np.empty((self.grams.shape[0], p)),
+                          hc=np.empty((2, n, p)),
+                          sbest=np.empty(p, dtype=np.float32))
+            w = self._work[p] = (arrays, {k: a.ctypes.data for k, a in arrays.items()})
+        return w
 
 
 def torque_pass_memo(lib, rows: TorqueRows, memo: TorqueMemo, c, jr, energy: bool = True):

@@ -103,15 +103,23 @@ class DesignSpace:
         return motors, trans, offset[:, None]
 
     # -- component properties for a population X (P x n_genes) -----------------------------
-    def drive_properties(self, X) -> dict[str, np.ndarray]:
-        """Per joint and design (n x P): ratio, efficiency, reflected inertia, masses, limits.
-
-        One gather per table for all joints (`_joint_tables`); the sums and products are the
-        per-joint ones (`tests/test_selection_overheads.py` keeps the loop over the joints)."""
+    def drive_tables(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """The motor rows (7 x n x P: j, mass, s_perp, s_ax, t_peak, t_rated, w) and the
+        transmission rows (9 x n x P: ratio, eta, j_in, mass, s_perp, s_ax, in_w, peak, rated)
+        of each joint's parts, C-contiguous: one gather per table (`_joint_tables`)."""
         X = np.asarray(X)
         motors, trans, offset = self._joint_tables
         mt = motors[:7, X[:, 0:2 * self.n:2].T]            # 7 x n x P
         tt = trans[:9, X[:, 1:2 * self.n:2].T + offset]     # 9 x n x P
+        return np.ascontiguousarray(mt), np.ascontiguousarray(tt)
+
+    def drive_properties(self, X, tables=None) -> dict[str, np.ndarray]:
+        """Per joint and design (n x P): ratio, efficiency, reflected inertia, masses, limits.
+
+        One gather per table for all joints (`drive_tables`, or `tables` already gathered);
+        the sums and products are the per-joint ones (`tests/test_selection_overheads.py`
+        keeps the loop over the joints)."""
+        mt, tt = self.drive_tables(X) if tables is None else tables
         out = {"ratio": tt[0], "eta": tt[1], "j_in": mt[0] + tt[2], "mass": mt[1] + tt[3],
                "t_peak": mt[4], "t_rated": mt[5], "w_max": mt[6], "in_w_max": tt[6],
                "out_peak": tt[7], "out_rated": tt[8],

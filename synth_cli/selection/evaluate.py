@@ -252,6 +252,14 @@ class PopulationEvaluator:
         from .kernel import kernel
         return kernel()
 
+    def _rows64(self):
+        """The compiled float64 passes over the torque array (`kernel.loop3_rows64`) when
+        they apply: float64, not one design (numpy then sums in another order)."""
+        if self.dtype != np.float64:
+            return None
+        from .kernel import kernel
+        return kernel()
+
     @cached_property
     def _compiled_rows(self):
         """The torque rows and each tube's stress rows in the kernel's layout (built once)."""
@@ -284,6 +292,13 @@ class PopulationEvaluator:
         tau = (self.m @ cd).reshape(n, rows, p)               # all joints, samples, designs
         # the accuracy model reads the output torques before tau is changed in place below
         acc = self.accuracy(X, c, tubes, tau) if self.accuracy is not None else None
+        lib = self._rows64()
+        if lib is not None and p > 1:   # the passes below in one compiled pass, same bits
+            from .kernel import rows64
+            omax, omin, tmax, tmin, ss_pos, pos_w = rows64(
+                lib, tau, self.qdd_s[:, :, 0], self.w_s if self.need_energy else None, jr)
+            return (np.maximum(omax, -omin), np.maximum(tmax, 0), np.maximum(-tmin, 0), ss_pos,
+                    pos_w if self.need_energy else None, acc)
         out_peak = np.maximum(tau.max(axis=1), -tau.min(axis=1))
         tau += self.qdd_s * jr.astype(self.dtype)[:, None, :]  # + reflected rotor inertia
         mx = np.maximum(tau.max(axis=1), 0)

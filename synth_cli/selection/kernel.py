@@ -170,6 +170,42 @@ void loop3_quadratic(long long m, long long nc, long long p, const double* restr
     }
   }
 }
+
+/* evaluate._torque_numpy's passes after the product, in float64 (the reported evaluations):
+   tau (n, rows, p) the output torques (the zero padding rows included, as numpy reads them),
+   qdd and w (n, rows; w may be NULL), jr (n, p); out (6, n, p): max and min of tau, max and
+   min of tau + qdd jr (product and sum rounded apart), and row by row the sums of
+   max(., 0)^2 and of max(., 0) w (numpy's einsums "jtp,jtp->jp", "jtp,jt->jp"). */
+void loop3_rows64(long long n, long long rows, long long p, const double* restrict tau,
+                  const double* restrict qdd, const double* restrict w,
+                  const double* restrict jr, double* restrict out) {
+  const long long np_ = n * p;
+  for (long long j = 0; j < n; ++j) {
+    double *omax = out + j * p, *omin = out + np_ + j * p, *tmax = out + 2 * np_ + j * p,
+           *tmin = out + 3 * np_ + j * p, *ss = out + 4 * np_ + j * p,
+           *en = out + 5 * np_ + j * p;
+    const double* restrict jrj = jr + j * p;
+    for (long long e = 0; e < p; ++e) {
+      omax[e] = tmax[e] = -INFINITY; omin[e] = tmin[e] = INFINITY; ss[e] = en[e] = 0.0;
+    }
+    for (long long t = 0; t < rows; ++t) {
+      const double* restrict row = tau + (j * rows + t) * p;
+      const double q = qdd[j * rows + t], wt = w ? w[j * rows + t] : 0.0;
+      for (long long e = 0; e < p; ++e) {
+        double v = row[e], prod = q * jrj[e];
+        omax[e] = v > omax[e] ? v : omax[e];
+        omin[e] = v < omin[e] ? v : omin[e];
+        v = v + prod;
+        tmax[e] = v > tmax[e] ? v : tmax[e];
+        tmin[e] = v < tmin[e] ? v : tmin[e];
+        const double pos = v > 0.0 ? v : 0.0;
+        const double sq = pos * pos, pw = pos * wt;
+        ss[e] = ss[e] + sq;
+        en[e] = en[e] + pw;
+      }
+    }
+  }
+}
 """
 _P = ctypes.c_void_p
 _LL = ctypes.c_longlong
@@ -177,7 +213,8 @@ _LL = ctypes.c_longlong
 
 @lru_cache(maxsize=1)
 def kernel():
-    """The library (its `loop3_torque`, `loop3_stress` and `loop3_quadratic` typed) or None
+    """The library (its `loop3_torque`, `loop3_stress`, `loop3_quadratic` and `loop3_rows64`
+    typed) or None
     (no compiler, SYNTH_NO_CODEGEN, build failed: logged once; `symbolic.clibrary`)."""
     from ..symbolic.clibrary import c_library
 
@@ -187,6 +224,7 @@ def kernel():
     lib.loop3_torque.restype, lib.loop3_torque.argtypes = None, [_LL] * 2 + [_P] * 11
     lib.loop3_stress.restype, lib.loop3_stress.argtypes = None, [_LL] * 3 + [_P] * 7
     lib.loop3_quadratic.restype, lib.loop3_quadratic.argtypes = None, [_LL] * 3 + [_P] * 3
+    lib.loop3_rows64.restype, lib.loop3_rows64.argtypes = None, [_LL] * 3 + [_P] * 5
     return lib
 
 
@@ -309,4 +347,16 @@ def quadratic_forms(lib, c, grams):
     out = np.empty((grams.shape[0], c.shape[1]))
     lib.loop3_quadratic(grams.shape[0], c.shape[0], c.shape[1], c.ctypes.data,
                         grams.ctypes.data, out.ctypes.data)
+    return out
+
+
+def rows64(lib, tau, qdd, w, jr):
+    """`loop3_rows64` of tau (n, rows, p), qdd and w (n, rows, w may be None), jr (n, p), all
+    float64: (max tau, min tau, max tau2, min tau2, sum pos^2, sum pos w), each n x p."""
+    n, rows, p = tau.shape
+    tau, qdd, jr = (np.ascontiguousarray(a, dtype=np.float64) for a in (tau, qdd, jr))
+    w = None if w is None else np.ascontiguousarray(w, dtype=np.float64)
+    out = np.empty((6, n, p))
+    lib.loop3_rows64(n, rows, p, tau.ctypes.data, qdd.ctypes.data, _ptr(w), jr.ctypes.data,
+                     out.ctypes.data)
     return out

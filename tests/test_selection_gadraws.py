@@ -114,3 +114,21 @@ def test_one_objective_front_equals_the_loop(seed):
         if rs.random() < 0.1:
             F[:] = np.nan
         np.testing.assert_array_equal(nondominated(F), _nondominated_loop(F))
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_dedupe_equals_the_duplicate_loop(seed):
+    rs, upper, X, (ref, fast) = _case(seed)
+    upper = np.minimum(upper, 3)                      # few designs: duplicates, 5 rounds
+    X = np.minimum(X, upper - 1)
+    kids = np.vstack([X[::2], X[:3]])                 # duplicates of the population
+    a, b = kids.copy(), kids.copy()
+    Draws.available(fast, upper).dedupe(X, a, 0.3)
+    seen = set(ga._keys(X))
+    for _ in range(5):
+        dup = ga._duplicates_numpy(seen, b)
+        if not dup.any():
+            break
+        ga._remutate_numpy(b, dup, upper, 0.3, ref)
+    np.testing.assert_array_equal(a, b)
+    assert fast.bit_generator.state == ref.bit_generator.state

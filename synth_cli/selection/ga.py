@@ -110,19 +110,16 @@ def run_ga(evaluate: Callable, upper, rng: np.random.Generator, *, population: i
     X, f, cv = X[order], f[order], cv[order]
     history, best, stall, gen = [], (cv[0], f[0]), 0, 0
     for gen in range(1, generations + 1):
-        if draws is not None:
+        if draws is not None:                           # the same draws, compiled
             kids = draws.offspring(X, rate, crossover_rate)
+            draws.dedupe(X, kids, max(rate, 1.0 / n_genes))
         else:
             kids = _offspring_numpy(X, upper, rate, crossover_rate, rng)
-        seen = set(_keys(X)) if draws is None else None
-        for _ in range(5):                              # re-mutate duplicates
-            dup = _duplicates_numpy(seen, kids) if draws is None else \
-                draws.duplicates(X, kids)
-            if not dup.any():
-                break
-            if draws is not None:
-                draws.remutate(kids, dup, max(rate, 1.0 / n_genes))
-            else:
+            seen = set(_keys(X))
+            for _ in range(5):                          # re-mutate duplicates
+                dup = _duplicates_numpy(seen, kids)
+                if not dup.any():
+                    break
                 _remutate_numpy(kids, dup, upper, max(rate, 1.0 / n_genes), rng)
         fk, cvk = evaluate(kids)
         n_eval += population

@@ -153,6 +153,22 @@ void ga_duplicates(long long np_, long long nk, long long n, const int64_t *x,
     if (r >= np_) dup[r - np_] = (unsigned char)found;
   }
 }
+
+/* run_ga's duplicate loop: up to `rounds` times, the kids that duplicate (ga_duplicates)
+   re-mutated (ga_remutate), until none does; work: table (slots), dup (nk), rows (nk),
+   and ga_remutate's for nk rows */
+void ga_dedupe(bitgen_t *g, long long np_, long long nk, long long n, const int64_t *x,
+               int64_t *kids, const int64_t *upper, double rate, long long rounds,
+               long long slots, int64_t *table, unsigned char *dup, int64_t *rows,
+               double *dwork, int64_t *iwork) {
+  for (long long round = 0; round < rounds; ++round) {
+    ga_duplicates(np_, nk, n, x, kids, slots, table, dup);
+    long long k = 0;
+    for (long long i = 0; i < nk; ++i) if (dup[i]) rows[k++] = i;
+    if (k == 0) break;
+    ga_remutate(g, k, n, rows, kids, upper, rate, dwork, iwork);
+  }
+}
 """
 
 _P = ctypes.c_void_p
@@ -176,6 +192,8 @@ def library():
     lib.ga_remutate.argtypes = [_P, _LL, _LL, _P, _P, _P, _D, _P, _P]
     lib.ga_duplicates.restype = None
     lib.ga_duplicates.argtypes = [_LL, _LL, _LL, _P, _P, _LL, _P, _P]
+    lib.ga_dedupe.restype = None
+    lib.ga_dedupe.argtypes = [_P, _LL, _LL, _LL, _P, _P, _P, _D, _LL, _LL] + [_P] * 5
     return lib
 
 
@@ -245,3 +263,20 @@ class Draws:
         self.lib.ga_duplicates(X.shape[0], kids.shape[0], self.n, X.ctypes.data,
                                kids.ctypes.data, slots, table.ctypes.data, dup.ctypes.data)
         return dup
+
+    def dedupe(self, X, kids, rate, rounds: int = 5) -> None:
+        """run_ga's duplicate loop in place: up to `rounds` times `duplicates`, then
+        `remutate` of those, until no kid duplicates (the same draws)."""
+        X = np.ascontiguousarray(X, dtype=np.int64)
+        k = kids.shape[0]
+        slots = 1 << int(2 * (X.shape[0] + k)).bit_length()
+        table = np.empty(slots, dtype=np.int64)
+        dup = np.empty(k, dtype=bool)
+        rows = np.empty(k, dtype=np.int64)
+        d = np.empty(2 * k * self.n + k)
+        i = np.empty(3 * k * self.n + k, dtype=np.int64)
+        with self._lock:
+            self.lib.ga_dedupe(self._bitgen, X.shape[0], k, self.n, X.ctypes.data,
+                               kids.ctypes.data, self.upper.ctypes.data, rate, rounds, slots,
+                               table.ctypes.data, dup.ctypes.data, rows.ctypes.data,
+                               d.ctypes.data, i.ctypes.data)

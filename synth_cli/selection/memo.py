@@ -1,17 +1,19 @@
-"""Loop 3's compiled passes remembered: each joint's torque pass and each tube's stress pass
-(`kernel.py`) computed only for designs whose exact float32 inputs are new.
+"""Loop 3's GA evaluations in one compiled call per block, with the passes remembered.
 
-A lane of `loop3_torque` / `loop3_stress` (one design) depends on its own inputs only: for a
-joint the used columns of c and its reflected inertia jr, for a tube the used columns of c
-scaled by its section (all rounded to float32 as the passes read them). The GA's designs share
-most of their genes, so most of these inputs repeat an earlier evaluation (in the SCARA
-example about 55 % of the passes' work). Here each joint and tube has a hash table (`memo_t`,
-open addressing on the inputs' bits) of the inputs seen and their results; a block's new
-inputs are gathered W at a time and computed by the unchanged passes, every design's results
-are then read from the table. Same inputs, same operations: the same bits as `torque_pass` and
-`stress_peaks` (tests/test_selection_memo.py). One table per evaluator (`PopulationEvaluator`
-with memo=True, the GA's), emptied when it would exceed MEMO_ENTRIES designs; not locked (the
-evaluator keeps it to threads = 1).
+A lane of `kernel.py`'s `loop3_torque` / `loop3_stress` (one design) depends on its own inputs
+only: for a joint the used columns of c and its reflected inertia jr, for a tube the used
+columns of c scaled by its section (all rounded to float32 as the passes read them). The GA's
+designs share most of their genes, so most of these inputs repeat an earlier evaluation (in the
+SCARA example about 55 % of the passes' work). Each joint and tube has a hash table (`memo_t`,
+open addressing on the inputs' bits) of the inputs seen and their results; a block's new inputs
+are gathered W at a time and computed by the unchanged passes, every design's results are then
+read from the table. `loop3_ga_block` does that for the joints and the tubes and writes the
+drive and stress constraint rows of `evaluate._block` from the results (its numpy expressions
+operation by operation, float64), so a block is one call instead of about a hundred numpy
+calls. Same inputs, same operations: the same bits as the compiled path without memo
+(tests/test_selection_memo.py). One `GABlock` per evaluator (`PopulationEvaluator` with
+memo=True, the GA's); a table is emptied when it would exceed MEMO_ENTRIES designs; nothing is
+locked (the evaluator keeps it to threads = 1).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .kernel import SOURCE as PASSES, StressRows, TorqueRows, W, _ptr
+from .kernel import SOURCE as PASSES, TorqueRows, W, _ptr
 
 SOURCE = PASSES + r"""
 #include <stdint.h>
@@ -312,12 +314,6 @@ class TorqueMemo(MemoArray):
         super().__init__([int(nc) + 1 for nc in rows.n_col], 6)
         self.max_col = int(rows.n_col.max()) if len(self.memos) else 0
 
-    def sync(self, lib, p):
-        self.reserve(lib, p)
-
-    def store(self):
-        pass
-
 
 class _TubeStruct(ctypes.Structure):
     _fields_ = [("k", _LL), ("nc", _LL), ("cols", _P), ("ident", _P), ("comp", _P)]
@@ -363,43 +359,3 @@ class GABlock:
                           sbest=np.empty(p, dtype=np.float32))
             w = self._work[p] = (arrays, {k: a.ctypes.data for k, a in arrays.items()})
         return w
-
-
-def torque_pass_memo(lib, rows: TorqueRows, memo: TorqueMemo, c, jr, energy: bool = True):
-    """`torque_pass` computing only the designs whose inputs (per joint: its used columns of
-    c and jr, as float32) the memo has not seen; the same values."""
-    p = c.shape[1]
-    out = np.empty((6, rows.n, p), dtype=np.float32)
-    buf = np.empty(max(1, rows.buf_rows) * W, dtype=np.float32)
-    c = np.ascontiguousarray(c, dtype=np.float32)
-    jr = np.ascontiguousarray(jr, dtype=np.float32)
-    ints = np.empty(3 * p + max(1, memo.max_col), dtype=np.int64)
-    fwork = np.empty(memo.max_col + 1 + memo.max_col * W + 7 * W, dtype=np.float32)
-    memo.sync(lib, p)
-    base = ints.ctypes.data
-    lib.loop3_torque_memo(rows.n, p, *rows.ptrs, c.ctypes.data, rows.qdd_ptr,
-                          rows.w_ptr if energy else None, jr.ctypes.data, out.ctypes.data,
-                          buf.ctypes.data, ctypes.addressof(memo.array), base, base + 8 * p,
-                          base + 16 * p, base + 24 * p, fwork.ctypes.data)
-    memo.store()
-    return out
-
-
-def stress_peaks_memo(lib, rows: StressRows, memo: Memo, c, area, w_bend):
-    """`stress_peaks` computing only the designs whose scaled columns (the memo's keys)
-    are new; the same values."""
-    p = c.shape[1]
-    nc = rows.cols.size
-    c = np.ascontiguousarray(c, dtype=np.float64)
-    area = np.ascontiguousarray(area, dtype=np.float64)
-    w_bend = np.ascontiguousarray(w_bend, dtype=np.float64)
-    best = np.empty(p, dtype=np.float32)
-    ints = np.empty(3 * p, dtype=np.int64)
-    fwork = np.empty(3 * nc * (W + 1) + 5 * W, dtype=np.float32)
-    memo.reserve(lib, p)
-    base = ints.ctypes.data
-    lib.loop3_stress_memo(rows.n_samples, p, nc, _ptr(rows.cols), rows.local_ptr,
-                          rows.comp_ptr, c.ctypes.data, area.ctypes.data, w_bend.ctypes.data,
-                          best.ctypes.data, ctypes.byref(memo.struct), base, base + 8 * p,
-                          base + 16 * p, fwork.ctypes.data)
-    return best

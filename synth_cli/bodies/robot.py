@@ -152,22 +152,38 @@ class RobotBodies:
     def endpoints(self, frames: np.ndarray, t_ee: np.ndarray):
         """World endpoints a, b (S, nb, 3) from the world frames (S, n + 1, 4, 4) and the
         end-effector frames (S, 4, 4)."""
-        allf = np.concatenate([np.asarray(frames, float),
-                               np.asarray(t_ee, float)[:, None]], axis=1)
+        # the frames column by column (S, n + 2, column, row): `frames_at` returns views of
+        # such arrays, so this is a plain copy, and a body's columns are contiguous
+        cols = np.concatenate([np.asarray(frames, float).transpose(0, 1, 3, 2),
+                               np.asarray(t_ee, float)[:, None].transpose(0, 1, 3, 2)],
+                              axis=1)
 
         def place(fi, pts):
-            f = allf[:, fi]  # (S, nb, 4, 4)
-            r = f[..., :3, :3]
+            # (nb, column, row, S): body b's column j on every sample is g[b, j, :3]; the
+            # samples innermost (long loops; C order: the output's too)
+            g = cols[:, fi].transpose(1, 2, 3, 0)
             # R p + t term by term: the values of einsum("sbij,bj->sbi", r, pts) + t bit for
             # bit (numpy adds the three products in order for this layout; tested), in a
-            # third of its time (the active set's and the starts' checks call this often)
-            return (r[..., 0] * pts[:, 0, None] + r[..., 1] * pts[:, 1, None]
-                    + r[..., 2] * pts[:, 2, None]) + f[..., :3, 3]
-        fa = [b.frame_a for b in self.bodies]
-        fb = [b.frame_b for b in self.bodies]
+            # fraction of its time (the active set's and the starts' checks call this often)
+            x = np.multiply(g[:, 0, :3], pts[0], order="C")
+            np.add(x, np.multiply(g[:, 1, :3], pts[1], order="C"), out=x)
+            np.add(x, np.multiply(g[:, 2, :3], pts[2], order="C"), out=x)
+            np.add(x, g[:, 3, :3], out=x)
+            # (S, nb, 3) laid out body by body, as the sum of views above made it before:
+            # each body's (S, 3) is contiguous for the distance functions
+            return np.ascontiguousarray(x.transpose(0, 2, 1)).transpose(1, 0, 2)
+        fa, fb, pa, pb = self._points
+        return place(fa, pa), place(fb, pb)
+
+    @cached_property
+    def _points(self):
+        """Per body: the frames of its two endpoints and the points in them (`endpoints`)."""
         pa = np.array([b.point_a for b in self.bodies]).reshape(-1, 3)
         pb = np.array([b.point_b for b in self.bodies]).reshape(-1, 3)
-        return place(fa, pa), place(fb, pb)
+        # per coordinate j the (nb, 1, 1) column of the points' j-th coordinates
+        return ([b.frame_a for b in self.bodies], [b.frame_b for b in self.bodies],
+                [np.ascontiguousarray(pa[:, j, None, None]) for j in range(3)],
+                [np.ascontiguousarray(pb[:, j, None, None]) for j in range(3)])
 
     def clearances(self, a: np.ndarray, b: np.ndarray, env: Environment | None,
                    radii: np.ndarray | None = None, below: float | None = None

@@ -58,7 +58,7 @@ from .. import interrupts
 from ..bodies import frames_at
 from ..bodies.sweep import pairs_below
 from .clearance import NLP_MARGIN_M
-from .ik import trajectory_ik
+from .ik import trajectory_q
 from .nlp import Loop2Problem
 
 ROUNDS = 3
@@ -85,7 +85,7 @@ def _trajectory_pairs(problem: Loop2Problem, kin, x) -> set:
     (bodies/sweep.py: the same set as from every sample's exact values)."""
     rho, _, kq, kqd, kqdd = problem.unpack(x)
     rho = np.clip(rho, problem.rho_lo, problem.rho_hi)  # as the candidate's
-    q = trajectory_ik(problem, kin, rho, kq, kqd, kqdd)[0]
+    q = trajectory_q(problem, kin, rho, kq, kqd, kqdd)
     if not np.all(np.isfinite(q)):
         return set()
     bound = problem.environment.safety_distance_m + NLP_MARGIN_M / 2

@@ -77,6 +77,15 @@ def task_error(problem, p, rot, p_des, rot_des) -> np.ndarray:
     world-frame rotation vector (3T3R) or the heading angle about z (2T1R, 3T1R: the
     end-effector's horizontal `heading_axis` against the desired x axis)."""
     nt = problem.n_trans
+    if problem.dof is not TaskDoF.GENERAL:  # written into one array (no stacking)
+        e = np.empty((p.shape[0], nt + 1))
+        np.divide((p_des - p)[:, :nt], problem.length_m, out=e[:, :nt])
+        x, xd = rot @ problem.heading_axis, rot_des[:, :, 0]
+        # arctan2 into a contiguous array, as before (its vectorized loop may be another
+        # one for strided output)
+        e[:, nt] = np.arctan2(x[:, 0] * xd[:, 1] - x[:, 1] * xd[:, 0],
+                              np.einsum("ij,ij->i", x, xd))
+        return e
     e_p = (p_des - p)[:, :nt] / problem.length_m
     if problem.dof is TaskDoF.GENERAL:
         r_err = rot_des @ rot.transpose(0, 2, 1)
@@ -105,8 +114,10 @@ def pose_errors(problem, p, rot, p_des, rot_des) -> tuple[np.ndarray, np.ndarray
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Batched a^-1 b for (P, n, n) and (P, n); the pseudo-inverse where a is singular, NaN
     where a or b is not finite."""
-    bad = ~(np.isfinite(a).all(axis=(1, 2)) & np.isfinite(b).all(axis=1))
-    if bad.any():
+    # the rows' checks only when something is not finite (they cost more than the solve)
+    any_bad = not (np.isfinite(a).all() and np.isfinite(b).all())
+    if any_bad:
+        bad = ~(np.isfinite(a).all(axis=(1, 2)) & np.isfinite(b).all(axis=1))
         a = np.where(bad[:, None, None], np.eye(a.shape[1]), a)
         b = np.where(bad[:, None], 0.0, b)
     try:
@@ -119,7 +130,16 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         except np.linalg.LinAlgError:
             singular[:] = True
         x[singular] = np.einsum("kij,kj->ki", np.linalg.pinv(a[singular]), b[singular])
-    return np.where(bad[:, None], np.nan, x)
+    return np.where(bad[:, None], np.nan, x) if any_bad else x
+
+
+def _row_max(a: np.ndarray) -> np.ndarray:
+    """a.max(axis=1) of a (P, k) array, column by column (the same values: a maximum is
+    exact, NaN wins in both; numpy's reduction over short rows is slow)."""
+    out = a[:, 0].copy()
+    for j in range(1, a.shape[1]):
+        np.maximum(out, a[:, j], out=out)
+    return out
 
 
 def task_jacobian(problem, jac: np.ndarray) -> np.ndarray:
@@ -134,16 +154,16 @@ def newton(problem, kin: BatchKinematics, q0, rho, p_des, rot_des, iterations: i
     (the same call on the same q): it is not made again."""
     q = np.array(q0, dtype=float)
     eye = np.eye(problem.n)
+    rho = np.ascontiguousarray(kin._rho(rho, q.shape[0]))  # once, not per step
     done, jac = False, None
-    for _ in range(iterations):
-        with np.errstate(all="ignore"):  # diverging samples become NaN and are rejected
+    with np.errstate(all="ignore"):  # diverging samples become NaN and are rejected
+        for _ in range(iterations):
             q, err, done, jac = _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol)
-        if done:
-            break
-    if not done:
-        with np.errstate(all="ignore"):
+            if done:
+                break
+        if not done:
             p, rot, jac = kin.pose_jacobian(q, rho)
-            err = np.abs(task_error(problem, p, rot, p_des, rot_des)).max(axis=1)
+            err = _row_max(np.abs(task_error(problem, p, rot, p_des, rot_des)))
     err = np.where(np.isfinite(err), err, np.inf)
     return (q, err, jac) if jacobian else (q, err)
 
@@ -153,21 +173,21 @@ def _newton_step(problem, kin, q, rho, p_des, rot_des, eye, tol):
     -> (q, max |scaled error| at the q given, done: no step taken, the pose Jacobian there)."""
     p, rot, jac = kin.pose_jacobian(q, rho)
     e = task_error(problem, p, rot, p_des, rot_des)
-    err = np.abs(e).max(axis=1)
+    err = _row_max(np.abs(e))
     active = err > tol
     if not active.any():
         return q, err, True, jac
     js = task_jacobian(problem, jac)
-    e = np.where(np.isfinite(e), e, 0.0)
+    if not np.isfinite(e).all():
+        e = np.where(np.isfinite(e), e, 0.0)
     damping = 1e-2 * np.einsum("ki,ki->k", e, e) + 1e-12
     jjt = js @ js.transpose(0, 2, 1) + damping[:, None, None] * eye
     dq = np.einsum("kji,kj->ki", js, solve(jjt, e))
-    dq = np.where(np.isfinite(dq), dq, 0.0)
-    big = np.abs(dq).max(axis=1, keepdims=True)
+    if not np.isfinite(dq).all():
+        dq = np.where(np.isfinite(dq), dq, 0.0)
+    big = _row_max(np.abs(dq))[:, None]
     dq *= np.minimum(1.0, MAX_STEP / np.maximum(big, 1e-300))
-    q = q.copy()
-    q[active] += dq[active]
-    return q, err, False, None
+    return np.where(active[:, None], q + dq, q), err, False, None  # q[active] += dq[active]
 
 
 def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate, jac=None):
@@ -184,25 +204,59 @@ def rates(problem, kin: BatchKinematics, q, rho, twist, twist_rate, jac=None):
 
 
 def trajectory_ik(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
-    """q, qd, qdd on all samples, from second-order predictions at the nearest keypoint;
+    """q, qd, qdd, js on all samples, from second-order predictions at the nearest keypoint;
     samples that do not converge are redone by continuation from the previous sample. The
-    last few results are kept (per `kin`): the active set's check of a start's optimum and
-    the candidate made from it ask for the same one; a hit returns copies."""
-    arrays = [np.asarray(a, dtype=np.float64) for a in (rho, kq, kqd, kqdd)]
+    last few results are kept (per `kin`): the active set's check of a start's optimum
+    (`trajectory_q`) and the candidate made from it ask for the same one; a hit returns
+    copies, and where the check kept q alone the rates follow from its q and Jacobian (what
+    `_trajectory_ik` does after the same steps)."""
+    key, entry = _memo_get(problem, kin, (rho, kq, kqd, kqdd))
+    if entry is None:
+        out = _trajectory_ik(problem, kin, rho, kq, kqd, kqdd)
+        _memo_put(problem, kin, key, [None, None, tuple(a.copy() for a in out)])
+        return out
+    if entry[2] is None:  # q alone (`trajectory_q`): its rates, as `_trajectory_ik`'s
+        traj = problem.traj
+        q = entry[0]
+        qd, qdd, js = rates(problem, kin, q, rho, traj.twist, traj.twist_rate, entry[1])
+        entry[:] = [None, None, (q, qd, qdd, js)]
+    return tuple(a.copy() for a in entry[2])
+
+
+def trajectory_q(problem, kin: BatchKinematics, rho, kq, kqd, kqdd) -> np.ndarray:
+    """`trajectory_ik`'s q alone (the same one, and kept for it: its rates are computed
+    only when `trajectory_ik` asks for them)."""
+    key, entry = _memo_get(problem, kin, (rho, kq, kqd, kqdd))
+    if entry is None:
+        q, jac = _trajectory_q(problem, kin, rho, kq, kqd, kqdd)
+        _memo_put(problem, kin, key, [q.copy(), jac, None])
+        return q
+    return (entry[0] if entry[2] is None else entry[2][0]).copy()
+
+
+def _memo_get(problem, kin, args):
+    arrays = [np.asarray(a, dtype=np.float64) for a in args]
     key = b"".join(repr(a.shape).encode() + a.tobytes() for a in arrays)
     with kin._lock:
         hit = kin._ik_memo.get(key)
-    if hit is not None and hit[0] is problem:
-        return tuple(a.copy() for a in hit[1])
-    out = _trajectory_ik(problem, kin, rho, kq, kqd, kqdd)
+    return key, (hit[1] if hit is not None and hit[0] is problem else None)
+
+
+def _memo_put(problem, kin, key, entry) -> None:
     with kin._lock:
         if len(kin._ik_memo) >= IK_MEMO:
             kin._ik_memo.pop(next(iter(kin._ik_memo)))
-        kin._ik_memo[key] = (problem, tuple(a.copy() for a in out))
-    return out
+        kin._ik_memo[key] = (problem, entry)
 
 
 def _trajectory_ik(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
+    q, jac = _trajectory_q(problem, kin, rho, kq, kqd, kqdd)
+    qd, qdd, js = rates(problem, kin, q, rho, problem.traj.twist, problem.traj.twist_rate, jac)
+    return q, qd, qdd, js
+
+
+def _trajectory_q(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
+    """q on all samples and the pose Jacobian there (None where a sample was redone)."""
     traj, kp = problem.traj, problem.kp
     nearest = np.abs(traj.t_s[:, None] - kp.t_s[None, :]).argmin(axis=1)
     dt = (traj.t_s - kp.t_s[nearest])[:, None]
@@ -216,8 +270,7 @@ def _trajectory_ik(problem, kin: BatchKinematics, rho, kq, kqd, kqdd):
                         traj.rotation[i:i + 1], 30)
         if ei[0] < err[i]:
             q[i], err[i], jac = qi[0], ei[0], None  # q moved: rates evaluates it again
-    qd, qdd, js = rates(problem, kin, q, rho, traj.twist, traj.twist_rate, jac)
-    return q, qd, qdd, js
+    return q, jac
 
 
 def check_trajectory(problem, kin: BatchKinematics, rho, q, qd, js, sign: int,

@@ -11,8 +11,12 @@ sampled rho is projected onto the tool-height row (kinematics/plane.py), so ever
 its tool point on the task plane.
 Samples whose inverse kinematics fails at the first keypoint, or whose bodies collide there
 (most rejected samples: docs/performance.md "Issue 12: the on/off ratio again"), are not
-carried along the other keypoints (PRUNE; not with fallback starts, which rank unscreened
-samples); the screened starts are the same bit for bit.
+carried along the other keypoints, nor are samples that fail a later keypoint (its inverse
+kinematics, a sign change of det J, or more travel than the joint's range so far: they can no
+longer be screened, and a sample that keeps failing kept every later keypoint's Newton steps
+at their maximum; docs/performance.md "Issue 15: loop 2's CPU outside IPOPT, bit for bit")
+(PRUNE; not with fallback starts, which rank unscreened samples); the screened starts are the
+same bit for bit.
 """
 
 from __future__ import annotations
@@ -27,9 +31,11 @@ from .ik import BatchKinematics, newton, rates
 from .nlp import BRANCH_STEP, Loop2Problem
 
 ROUNDS = 3
-# samples that fail the first keypoint (inverse kinematics, or a collision) are not carried
-# along the others (`_batch`); the screened starts are the same bit for bit
+# samples that cannot be screened (the first keypoint's inverse kinematics or a collision
+# there, a later keypoint's inverse kinematics, det J's sign, the travel) are not carried
+# along the later keypoints (`_batch`); the screened starts are the same bit for bit
 PRUNE = True
+DOOM_MARGIN = 1e-9  # rad or m: a pruned sample's travel exceeds its range by more (`_batch`)
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,16 +74,21 @@ def _wrap(problem: Loop2Problem, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 def _batch(problem: Loop2Problem, kin: BatchKinematics, rho: np.ndarray, q: np.ndarray,
            prune: bool = False):
     """The sampled starts (rho, q at the first keypoint; `_sample`) carried along the
-    keypoints. `prune`: samples that cannot be screened after the first keypoint (its inverse
-    kinematics failed, or their bodies collide there) are not carried on; they come back with
-    an infinite IK error at the later keypoints (so not screened, and no fallback). The others
-    get bit for bit what they get unpruned, and what they get in a batch of other samples:
-    every sample's Newton steps, rates and clearances are its own."""
+    keypoints. `prune`: samples that cannot be screened are not carried on: after the first
+    keypoint those whose inverse kinematics failed or whose bodies collide there, after any
+    later one those whose inverse kinematics failed there, whose det J changed sign, or whose
+    joints' travel so far exceeds their range (by more than DOOM_MARGIN: the travel of the
+    wrapped q differs from this one's by rounding only): each makes `_violation`'s hard
+    violation positive whatever follows. They come back with an infinite IK
+    error at the keypoints after (so not screened, and no fallback). The others get bit for
+    bit what they get unpruned, and what they get in a batch of other samples: every
+    sample's Newton steps, rates and clearances are its own."""
     kp, m, n = problem.kp, problem.m, problem.n
     count = rho.shape[0]
     qs, qds, qdds, errs, dets, mus = [], [], [], [], [], []
     qd = qdd = None
     keep = np.arange(count)
+    full = None  # pruned: (q, qd, qdd, err, det, mu) of every sample at every keypoint
     for k in range(m):
         size = keep.size
         pd = np.tile(kp.position_m[k], (size, 1))
@@ -92,33 +103,40 @@ def _batch(problem: Loop2Problem, kin: BatchKinematics, rho: np.ndarray, q: np.n
                                 np.tile(kp.twist_rate[k], (size, 1)), jac)
             det = np.linalg.det(js)
             mu = np.abs(det) / np.maximum((js**2).sum(axis=(1, 2)) / n, 1e-300) ** (n / 2)
-        bad = ~np.isfinite(qd).all(axis=1) | ~np.isfinite(qdd).all(axis=1)
-        qd, qdd = np.where(bad[:, None], 0.0, qd), np.where(bad[:, None], 0.0, qdd)
-        err = np.where(bad, np.inf, err)
-        if k == 0 and prune:
+        if not (np.isfinite(qd).all() and np.isfinite(qdd).all()):  # the rows' checks
+            bad = ~np.isfinite(qd).all(axis=1) | ~np.isfinite(qdd).all(axis=1)
+            qd, qdd = np.where(bad[:, None], 0.0, qd), np.where(bad[:, None], 0.0, qdd)
+            err = np.where(bad, np.inf, err)
+        if not prune:
+            qs.append(q)
+            qds.append(qd)
+            qdds.append(qdd)
+            errs.append(err)
+            dets.append(det)
+            mus.append(mu)
+            continue
+        if k == 0:
             alive = err <= 1e-8
             if alive.any() and problem.rowfns.checks_clearance:
                 alive[alive] = _collision(problem, rho[alive], q[alive][:, None]) == 0
-            first = (q, qd, qdd, err, det, mu)
-            keep = np.flatnonzero(alive)
-            q, qd, qdd, err, det, mu = (v[keep] for v in first)
-        qs.append(q)
-        qds.append(qd)
-        qdds.append(qdd)
-        errs.append(err)
-        dets.append(det)
-        mus.append(mu)
+            # every keypoint of every sample: the first one's values, an infinite error
+            full = [np.repeat(v[:, None], m, axis=1) for v in (q, qd, qdd, err, det, mu)]
+            full[3][:, 1:] = np.inf
+            sign0, lo, hi = np.sign(det), q.copy(), q.copy()
+        else:
+            for out, v in zip(full, (q, qd, qdd, err, det, mu)):
+                out[keep, k] = v
+            lo[keep], hi[keep] = np.minimum(lo[keep], q), np.maximum(hi[keep], q)
+            travel = ((hi[keep] - lo[keep]) / 2 > problem.half_range + DOOM_MARGIN).any(axis=1)
+            alive = ~((err > 1e-8) | (np.sign(det) != sign0[keep]) | travel)
+        if not alive.all():
+            keep = keep[alive]
+            q, qd, qdd = q[alive], qd[alive], qdd[alive]
         if not keep.size:
             break
-    if keep.size < count:  # pruned: every sample's first keypoint, the kept ones' others
-        for rows, v0, fill in zip((qs, qds, qdds, errs, dets, mus), first,
-                                  (None, None, None, np.inf, None, None)):
-            out = np.repeat(v0[:, None], m, axis=1)
-            if fill is not None:
-                out[:, 1:] = fill
-            if keep.size and m > 1:
-                out[keep, 1:] = np.stack(rows[1:], axis=1)
-            rows[:] = [out[:, j] for j in range(m)]
+    if prune:
+        q_all, centre = _wrap(problem, full[0])
+        return rho, centre, q_all, full[1], full[2], full[3], full[4], full[5]
     q_all, centre = _wrap(problem, np.stack(qs, axis=1))
     qd_all, qdd_all = np.stack(qds, axis=1), np.stack(qdds, axis=1)
     err, det, mu = np.stack(errs, 1), np.stack(dets, 1), np.stack(mus, 1)

@@ -86,21 +86,15 @@ def task_error(problem, p, rot, p_des, rot_des) -> np.ndarray:
         e[:, nt] = np.arctan2(x[:, 0] * xd[:, 1] - x[:, 1] * xd[:, 0],
                               np.einsum("ij,ij->i", x, xd))
         return e
-    e_p = (p_des - p)[:, :nt] / problem.length_m
-    if problem.dof is TaskDoF.GENERAL:
-        r_err = rot_des @ rot.transpose(0, 2, 1)
-        w = np.stack([r_err[:, 2, 1] - r_err[:, 1, 2], r_err[:, 0, 2] - r_err[:, 2, 0],
-                      r_err[:, 1, 0] - r_err[:, 0, 1]], axis=1) / 2
-        s = np.linalg.norm(w, axis=1)
-        c = (np.trace(r_err, axis1=1, axis2=2) - 1) / 2
-        angle = np.arctan2(s, c)
-        factor = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 1.0)
-        e_r = w * factor[:, None]
-    else:
-        x, xd = rot @ problem.heading_axis, rot_des[:, :, 0]
-        e_r = np.arctan2(x[:, 0] * xd[:, 1] - x[:, 1] * xd[:, 0],
-                         np.einsum("ij,ij->i", x, xd))[:, None]
-    return np.hstack([e_p, e_r])
+    e_p = (p_des - p)[:, :nt] / problem.length_m  # 3T3R: the rotation vector
+    r_err = rot_des @ rot.transpose(0, 2, 1)
+    w = np.stack([r_err[:, 2, 1] - r_err[:, 1, 2], r_err[:, 0, 2] - r_err[:, 2, 0],
+                  r_err[:, 1, 0] - r_err[:, 0, 1]], axis=1) / 2
+    s = np.linalg.norm(w, axis=1)
+    c = (np.trace(r_err, axis1=1, axis2=2) - 1) / 2
+    angle = np.arctan2(s, c)
+    factor = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 1.0)
+    return np.hstack([e_p, w * factor[:, None]])
 
 
 def pose_errors(problem, p, rot, p_des, rot_des) -> tuple[np.ndarray, np.ndarray]:
